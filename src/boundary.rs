@@ -1,0 +1,47 @@
+//! Values carried by the boundary points (projections of fluid points onto walls).
+//!
+//! Boundary point b with source fluid point s, at distance d_b from it along
+//! the wall normal n_b (into the fluid), carries:
+//! - in the viscous term, the wall's velocity (no-slip), or the source's
+//!   tangential velocity plus the wall's normal velocity (free slip);
+//! - in the divergence of the predicted velocity u*, the source's tangential
+//!   velocity and the normal velocity the wall has before the correction,
+//!   u_w·n + Δt (g + a)·n, so that after the correction the wall's normal
+//!   velocity is its own;
+//! - pressure p_b = p_s − d_b ρ_s (g + a)·n_b, the Neumann condition
+//!   ∂p/∂n = ρ (g + a)·n of a wall at rest (method.md), eliminated onto the
+//!   source point.
+//!
+//! A fluid at rest under gravity is then in discrete balance, and a flow
+//! towards a wall meets the pressure that stops it through the divergence.
+
+use crate::math::{Real, Vector};
+use crate::walls::{BoundaryPoint, WallCondition, Walls};
+
+/// Velocity of boundary point `b`, given the velocity of its source point.
+#[inline]
+pub fn boundary_velocity(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vector) -> Vector {
+    let seg = &walls.segments[b.segment as usize];
+    match seg.condition {
+        WallCondition::NoSlip => seg.velocity,
+        WallCondition::FreeSlip => {
+            let relative = source_velocity - seg.velocity;
+            source_velocity - relative.dot(&b.normal) * b.normal
+        }
+    }
+}
+
+/// Velocity of boundary point `b` in the divergence of u*, for body acceleration
+/// `body` = g + a and time step `dt`.
+#[inline]
+pub fn boundary_velocity_for_divergence(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vector, body: &Vector, dt: Real) -> Vector {
+    let seg = &walls.segments[b.segment as usize];
+    let normal_velocity = seg.velocity.dot(&b.normal) + dt * body.dot(&b.normal);
+    source_velocity + (normal_velocity - source_velocity.dot(&b.normal)) * b.normal
+}
+
+/// The constant q_b = −d_b ρ_s (g + a)·n_b in p_b = p_s + q_b, Pa.
+#[inline]
+pub fn pressure_offset(b: &BoundaryPoint, source_density: Real, body: &Vector) -> Real {
+    -b.distance * source_density * body.dot(&b.normal)
+}

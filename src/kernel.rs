@@ -1,0 +1,26 @@
+//! The LDD weight function W_ij = W(|x_ij| / r_s).
+
+use crate::math::Real;
+
+/// Weight of a neighbour at distance `distance` for support radius `radius`:
+/// W(q) = (1 − q)², q = r / r_s, zero for q ≥ 1. Dimensionless.
+#[inline]
+pub fn weight(distance: Real, radius: Real) -> Real {
+    let q = distance / radius;
+    if q >= 1.0 {
+        0.0
+    } else {
+        (1.0 - q) * (1.0 - q)
+    }
+}
+
+/// dW/dr of [`weight`], 1/m.
+#[inline]
+pub fn weight_derivative(distance: Real, radius: Real) -> Real {
+    let q = distance / radius;
+    if q >= 1.0 {
+        0.0
+    } else {
+        -2.0 * (1.0 - q) / radius
+    }
+}

@@ -1,0 +1,22 @@
+//! mpldd: two-phase incompressible flow of droplets, bubbles and contact lines
+//! by multiphase Lagrangian Differencing Dynamics (MP-LDD).
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod domain;
+pub mod interface;
+pub mod math;
+pub mod neighbours;
+pub mod points;
+pub mod boundary;
+pub mod kernel;
+pub mod linear_solver;
+pub mod operators;
+pub mod pressure;
+pub mod settings;
+pub mod shifting;
+pub mod simulation;
+pub mod time_step;
+pub mod viscosity;
+pub mod walls;
+pub mod observables;
+pub mod scene;

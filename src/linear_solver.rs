@@ -1,0 +1,216 @@
+//! Sparse matrices in CSR form and a Jacobi-preconditioned BiCGSTAB on rayon.
+
+use crate::math::Real;
+use rayon::prelude::*;
+
+/// A square sparse matrix in compressed-sparse-row form.
+#[derive(Clone, Debug, Default)]
+pub struct CsrMatrix {
+    /// Row starts, one per row plus one.
+    pub offsets: Vec<u32>,
+    /// Column of each stored entry.
+    pub columns: Vec<u32>,
+    /// Value of each stored entry.
+    pub values: Vec<Real>,
+    /// Diagonal entry of each row (for the preconditioner).
+    pub diagonal: Vec<Real>,
+}
+
+impl CsrMatrix {
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// y = A x.
+    pub fn multiply(&self, x: &[Real], y: &mut [Real]) {
+        y.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, yi)| {
+            let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+            let mut s = 0.0;
+            for k in a..b {
+                s += self.values[k] * x[self.columns[k] as usize];
+            }
+            *yi = s;
+        });
+    }
+}
+
+/// Outcome of an iterative solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveReport {
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Final residual ‖b − Ax‖ / ‖b‖ (or absolute when b = 0).
+    pub relative_residual: Real,
+    /// Whether the tolerance was met.
+    pub converged: bool,
+}
+
+/// Work vectors of BiCGSTAB, kept between solves to avoid reallocation.
+#[derive(Clone, Debug, Default)]
+pub struct BiCgStab {
+    r: Vec<Real>,
+    r0: Vec<Real>,
+    p: Vec<Real>,
+    v: Vec<Real>,
+    s: Vec<Real>,
+    t: Vec<Real>,
+    y: Vec<Real>,
+    z: Vec<Real>,
+    inverse_diagonal: Vec<Real>,
+}
+
+fn dot(a: &[Real], b: &[Real]) -> Real {
+    a.par_iter().zip(b.par_iter()).with_min_len(1024).map(|(x, y)| x * y).sum()
+}
+
+impl BiCgStab {
+    /// Solves A x = b from the initial guess in `x`, to ‖b − Ax‖ ≤ tolerance·‖b‖
+    /// (or ≤ tolerance·`scale` when b is zero), with a Jacobi preconditioner.
+    pub fn solve(
+        &mut self,
+        a: &CsrMatrix,
+        b: &[Real],
+        x: &mut [Real],
+        tolerance: Real,
+        scale: Real,
+        max_iterations: usize,
+    ) -> SolveReport {
+        let n = a.rows();
+        for v in [&mut self.r, &mut self.r0, &mut self.p, &mut self.v, &mut self.s, &mut self.t, &mut self.y, &mut self.z] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        self.inverse_diagonal.clear();
+        self.inverse_diagonal
+            .extend(a.diagonal.iter().map(|&d| if d != 0.0 { 1.0 / d } else { 1.0 }));
+
+        let b_norm = dot(b, b).sqrt();
+        let reference = if b_norm > 0.0 { b_norm } else { scale.max(Real::MIN_POSITIVE) };
+        let target = tolerance * reference;
+
+        a.multiply(x, &mut self.r);
+        self.r.par_iter_mut().zip(b.par_iter()).for_each(|(r, b)| *r = b - *r);
+        let mut r_norm = dot(&self.r, &self.r).sqrt();
+        if !r_norm.is_finite() {
+            return SolveReport { iterations: 0, relative_residual: Real::NAN, converged: false };
+        }
+        if r_norm <= target {
+            return SolveReport { iterations: 0, relative_residual: r_norm / reference, converged: true };
+        }
+        self.r0.copy_from_slice(&self.r);
+        let (mut rho, mut alpha, mut omega) = (1.0, 1.0, 1.0);
+        for iteration in 1..=max_iterations {
+            let rho_new = dot(&self.r0, &self.r);
+            if rho_new == 0.0 || !rho_new.is_finite() {
+                // Breakdown: restart from the current residual.
+                self.r0.copy_from_slice(&self.r);
+                rho = 1.0;
+                alpha = 1.0;
+                omega = 1.0;
+                self.p.iter_mut().for_each(|p| *p = 0.0);
+                self.v.iter_mut().for_each(|v| *v = 0.0);
+                continue;
+            }
+            let beta = (rho_new / rho) * (alpha / omega);
+            rho = rho_new;
+            self.p
+                .par_iter_mut()
+                .zip(self.r.par_iter())
+                .zip(self.v.par_iter())
+                .for_each(|((p, r), v)| *p = r + beta * (*p - omega * v));
+            self.y
+                .par_iter_mut()
+                .zip(self.p.par_iter())
+                .zip(self.inverse_diagonal.par_iter())
+                .for_each(|((y, p), d)| *y = p * d);
+            a.multiply(&self.y, &mut self.v);
+            let r0v = dot(&self.r0, &self.v);
+            if r0v == 0.0 || !r0v.is_finite() {
+                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: false };
+            }
+            alpha = rho / r0v;
+            self.s
+                .par_iter_mut()
+                .zip(self.r.par_iter())
+                .zip(self.v.par_iter())
+                .for_each(|((s, r), v)| *s = r - alpha * v);
+            let s_norm = dot(&self.s, &self.s).sqrt();
+            if s_norm <= target {
+                x.par_iter_mut().zip(self.y.par_iter()).for_each(|(x, y)| *x += alpha * y);
+                return SolveReport { iterations: iteration, relative_residual: s_norm / reference, converged: true };
+            }
+            self.z
+                .par_iter_mut()
+                .zip(self.s.par_iter())
+                .zip(self.inverse_diagonal.par_iter())
+                .for_each(|((z, s), d)| *z = s * d);
+            a.multiply(&self.z, &mut self.t);
+            let tt = dot(&self.t, &self.t);
+            omega = if tt > 0.0 { dot(&self.t, &self.s) / tt } else { 0.0 };
+            x.par_iter_mut()
+                .zip(self.y.par_iter())
+                .zip(self.z.par_iter())
+                .for_each(|((x, y), z)| *x += alpha * y + omega * z);
+            self.r
+                .par_iter_mut()
+                .zip(self.s.par_iter())
+                .zip(self.t.par_iter())
+                .for_each(|((r, s), t)| *r = s - omega * t);
+            r_norm = dot(&self.r, &self.r).sqrt();
+            if !r_norm.is_finite() {
+                return SolveReport { iterations: iteration, relative_residual: Real::NAN, converged: false };
+            }
+            if r_norm <= target {
+                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: true };
+            }
+            if omega == 0.0 {
+                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: false };
+            }
+        }
+        SolveReport { iterations: max_iterations, relative_residual: r_norm / reference, converged: false }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A non-symmetric 1D convection–diffusion matrix.
+    fn matrix(n: usize) -> CsrMatrix {
+        let mut m = CsrMatrix::default();
+        m.offsets.push(0);
+        for i in 0..n {
+            if i > 0 {
+                m.columns.push(i as u32 - 1);
+                m.values.push(-1.3);
+            }
+            m.columns.push(i as u32);
+            m.values.push(2.5);
+            if i + 1 < n {
+                m.columns.push(i as u32 + 1);
+                m.values.push(-0.7);
+            }
+            m.offsets.push(m.columns.len() as u32);
+            m.diagonal.push(2.5);
+        }
+        m
+    }
+
+    #[test]
+    fn bicgstab_solves_a_nonsymmetric_system() {
+        let n = 500;
+        let a = matrix(n);
+        let exact: Vec<Real> = (0..n).map(|i| (i as Real * 0.01).sin()).collect();
+        let mut b = vec![0.0; n];
+        a.multiply(&exact, &mut b);
+        let mut x = vec![0.0; n];
+        let report = BiCgStab::default().solve(&a, &b, &mut x, 1e-10, 1.0, 1000);
+        assert!(report.converged, "{report:?}");
+        let err = x.iter().zip(&exact).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        assert!(err < 1e-8, "max error {err}");
+        // A warm start at the solution takes no iteration.
+        let again = BiCgStab::default().solve(&a, &b, &mut x, 1e-8, 1.0, 1000);
+        assert_eq!(again.iterations, 0);
+    }
+}

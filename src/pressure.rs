@@ -1,0 +1,231 @@
+//! The variable-density pressure Poisson equation (Eq. 3) and the velocity
+//! correction.
+//!
+//! For fluid point i, with Eq. 6 on the left and Eq. 5 for the divergence:
+//!
+//! ```text
+//! 2d Σ_j L_ij φ_ij (p_j − p_i) / Σ_j L_ij |x_ij|² = ⟨∇·u*⟩_i / Δt,   φ_ij = mean(1/ρ_i, 1/ρ_j)
+//! ```
+//!
+//! A boundary neighbour b carries p_b = p_s + q_b (the Neumann condition of
+//! the projection, see [`crate::boundary`]), so its coefficient lands on its source point's column
+//! and q_b moves to the right-hand side. Closed and periodic boxes leave the
+//! level of p free: one point is pinned to its previous pressure.
+//!
+//! The correction uses the same pair coefficient:
+//! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i). With the sharp pair
+//! coefficient of [`crate::interface`], a fluid at rest under gravity with a
+//! flat interface is in discrete balance to round-off.
+
+use crate::boundary::pressure_offset;
+use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
+use crate::math::{Real, Vector};
+use crate::neighbours::Neighbours;
+use crate::operators::{rows_mut, Operators};
+use crate::points::PointCloud;
+use crate::settings::{InterfaceMean, Numerics};
+use crate::walls::BoundaryPoint;
+use rayon::prelude::*;
+
+/// Index of the point whose pressure is held at its previous value.
+pub const PINNED_POINT: usize = 0;
+
+/// Assembles and solves the pressure equation; keeps its storage between steps.
+#[derive(Default)]
+pub struct PressureSolver {
+    matrix: CsrMatrix,
+    rhs: Vec<Real>,
+    solution: Vec<Real>,
+    /// q_b of each boundary point this step (p_b = p_s + q_b), Pa.
+    boundary_offset: Vec<Real>,
+    solver: BiCgStab,
+}
+
+/// ρ of point or boundary point `j`.
+#[inline]
+fn density_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
+    let n = cloud.len();
+    if j < n {
+        cloud.density[j]
+    } else {
+        cloud.density[boundary[j - n].source as usize]
+    }
+}
+
+/// The pair coefficient φ_ij for 1/ρ.
+#[inline]
+fn inverse_density_mean(mean: InterfaceMean, rho_i: Real, rho_j: Real, theta: Real) -> Real {
+    mean.pair(1.0 / rho_i, 1.0 / rho_j, theta)
+}
+
+impl PressureSolver {
+    /// Solves for the new pressure (warm-started from `cloud.pressure`, written back there).
+    /// `velocity` holds the predicted velocities u* of fluid then boundary points
+    /// (as seen by the divergence).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &mut PointCloud,
+        boundary: &[BoundaryPoint],
+        velocity: &[Vector],
+        fraction: &[Real],
+        body: Vector,
+        dt: Real,
+        numerics: &Numerics,
+    ) -> SolveReport {
+        let n = cloud.len();
+        if n == 0 {
+            return SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+        }
+        self.boundary_offset.clear();
+        self.boundary_offset
+            .extend(boundary.iter().map(|b| pressure_offset(b, cloud.density[b.source as usize], &body)));
+        self.assemble(operators, neighbours, cloud, boundary, velocity, fraction, dt, numerics.pressure_mean);
+        self.solution.clear();
+        self.solution.extend_from_slice(&cloud.pressure);
+        // Scale for an all-zero right-hand side: the pressure differences present.
+        let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
+        let q_max = self.boundary_offset.iter().map(|q| q.abs()).fold(0.0, Real::max);
+        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real * (p_max + q_max).max(1e-30);
+        let report = self.solver.solve(
+            &self.matrix,
+            &self.rhs,
+            &mut self.solution,
+            numerics.ppe_tolerance,
+            scale,
+            numerics.ppe_max_iterations,
+        );
+        if report.converged {
+            cloud.pressure.copy_from_slice(&self.solution);
+        }
+        report
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &mut self,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &PointCloud,
+        boundary: &[BoundaryPoint],
+        velocity: &[Vector],
+        fraction: &[Real],
+        dt: Real,
+        mean: InterfaceMean,
+    ) {
+        let n = cloud.len();
+        let offsets = &self.boundary_offset;
+        let m = &mut self.matrix;
+        m.offsets.clear();
+        m.offsets.push(0);
+        for i in 0..n {
+            let len = m.offsets[i] + neighbours.of(i).len() as u32 + 1;
+            m.offsets.push(len);
+        }
+        let nnz = *m.offsets.last().unwrap() as usize;
+        m.columns.resize(nnz, 0);
+        m.values.resize(nnz, 0.0);
+        m.diagonal.resize(n, 0.0);
+        self.rhs.resize(n, 0.0);
+        let col_rows = rows_mut(&mut m.columns, &m.offsets);
+        let val_rows = rows_mut(&mut m.values, &m.offsets);
+        col_rows
+            .into_par_iter()
+            .zip(val_rows)
+            .zip(m.diagonal.par_iter_mut())
+            .zip(self.rhs.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (((cols, vals), diag), rhs))| {
+                let start = neighbours.offsets[i] as usize;
+                let rho_i = cloud.density[i];
+                let scale = operators.laplacian_scale[i];
+                let ui = velocity[i];
+                let divergence = operators.vector_gradient_at(neighbours, i, |j| velocity[j] - ui).trace();
+                // Rows hold −⟨∇·(φ∇p)⟩ so the diagonal is positive.
+                let mut b = -divergence / dt;
+                let mut d = 0.0;
+                cols[0] = i as u32;
+                for (k, &j) in neighbours.of(i).iter().enumerate() {
+                    let j = j as usize;
+                    let c = scale
+                        * operators.laplacian_weight[start + k]
+                        * inverse_density_mean(mean, rho_i, density_of(cloud, boundary, j), fraction[start + k]);
+                    d += c;
+                    if j < n {
+                        cols[k + 1] = j as u32;
+                    } else {
+                        cols[k + 1] = boundary[j - n].source;
+                        b += c * offsets[j - n];
+                    }
+                    vals[k + 1] = -c;
+                }
+                vals[0] = d;
+                let mut true_diag = 0.0;
+                for (c, v) in cols.iter().zip(vals.iter()) {
+                    if *c as usize == i {
+                        true_diag += v;
+                    }
+                }
+                *diag = true_diag;
+                *rhs = b;
+            });
+        // Pin the pressure level: one point keeps its previous pressure.
+        let k = PINNED_POINT;
+        let (a, e) = (m.offsets[k] as usize, m.offsets[k + 1] as usize);
+        let pin = if m.diagonal[k] != 0.0 { m.diagonal[k].abs() } else { 1.0 };
+        for idx in a..e {
+            m.values[idx] = 0.0;
+        }
+        m.columns[a] = k as u32;
+        m.values[a] = pin;
+        m.diagonal[k] = pin;
+        self.rhs[k] = pin * cloud.pressure[k];
+    }
+
+    /// u ← u − Δt ∇p/ρ for every fluid point, with the pair coefficient of the solve.
+    #[allow(clippy::too_many_arguments)]
+    pub fn correct(
+        &self,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &PointCloud,
+        boundary: &[BoundaryPoint],
+        dt: Real,
+        mean: InterfaceMean,
+        fraction: &[Real],
+        velocity: &mut [Vector],
+    ) {
+        let offsets = &self.boundary_offset;
+        velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
+            *u -= dt * pressure_acceleration(operators, neighbours, cloud, boundary, offsets, mean, fraction, i);
+        });
+    }
+}
+
+/// ∇p/ρ at fluid point i, m/s², with boundary pressures p_b = p_s + q_b.
+#[inline]
+pub fn pressure_acceleration(
+    operators: &Operators,
+    neighbours: &Neighbours,
+    cloud: &PointCloud,
+    boundary: &[BoundaryPoint],
+    boundary_offset: &[Real],
+    mean: InterfaceMean,
+    fraction: &[Real],
+    i: usize,
+) -> Vector {
+    let n = cloud.len();
+    let p_i = cloud.pressure[i];
+    let rho_i = cloud.density[i];
+    operators.pair_gradient_at(neighbours, i, |pair, j| {
+        if j < n {
+            (cloud.pressure[j] - p_i) * inverse_density_mean(mean, rho_i, cloud.density[j], fraction[pair])
+        } else {
+            let s = boundary[j - n].source as usize;
+            let p_b = cloud.pressure[s] + boundary_offset[j - n];
+            (p_b - p_i) * inverse_density_mean(mean, rho_i, cloud.density[s], fraction[pair])
+        }
+    })
+}

@@ -1,0 +1,558 @@
+//! Scenes: geometry, fluids, effects, numerics and the default experiment,
+//! read from TOML files. Unknown keys are refused; every value is checked,
+//! and an error names the field and what is wrong with it.
+
+use crate::domain::Domain;
+use crate::math::{Real, Vector, DIM};
+use crate::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
+use crate::settings::{Numerics, Physics};
+use crate::simulation::Simulation;
+use crate::walls::{Polyline, WallCondition, Walls};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// A scene that cannot be used, with the field at fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    /// Dotted path of the offending field (empty when the file does not parse at all).
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.field.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.field, self.message)
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+fn error(field: impl Into<String>, message: impl Into<String>) -> SceneError {
+    SceneError { field: field.into(), message: message.into() }
+}
+
+/// The box.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner, m.
+    pub min: [Real; DIM],
+    /// Upper corner, m.
+    pub max: [Real; DIM],
+    /// Periodic wrap per axis.
+    #[serde(default)]
+    pub periodic: [bool; DIM],
+}
+
+/// A wall polyline.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Vertices, m.
+    pub points: Vec<[Real; DIM]>,
+    /// Whether the last vertex joins the first.
+    #[serde(default)]
+    pub closed: bool,
+    /// Velocity condition.
+    #[serde(default = "no_slip")]
+    pub condition: WallCondition,
+    /// Wall velocity, m/s.
+    #[serde(default)]
+    pub velocity: [Real; DIM],
+}
+
+fn no_slip() -> WallCondition {
+    WallCondition::NoSlip
+}
+
+/// An axis-aligned rectangle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rectangle {
+    /// Lower corner, m.
+    pub min: [Real; DIM],
+    /// Upper corner, m.
+    pub max: [Real; DIM],
+}
+
+/// A circle (disc).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Circle {
+    /// Centre, m.
+    pub center: [Real; DIM],
+    /// Radius, m.
+    pub radius: Real,
+}
+
+/// A simple polygon.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Polygon {
+    /// Vertices in order, m.
+    pub points: Vec<[Real; DIM]>,
+}
+
+/// A fluid region: exactly one of the shapes, filled with `fluid`. Points are
+/// seeded where some region lies; the last region containing a point decides its fluid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    /// 1 (continuous) or 2 (dispersed).
+    pub fluid: u8,
+    /// Rectangle shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectangle: Option<Rectangle>,
+    /// Circle shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circle: Option<Circle>,
+    /// Polygon shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Polygon>,
+}
+
+impl Region {
+    /// Whether `x` lies inside the region's shape.
+    pub fn contains(&self, x: &Vector) -> bool {
+        if let Some(r) = &self.rectangle {
+            (0..DIM).all(|a| x[a] >= r.min[a] && x[a] <= r.max[a])
+        } else if let Some(c) = &self.circle {
+            (x - Vector::from(c.center)).norm() <= c.radius
+        } else if let Some(p) = &self.polygon {
+            polygon_contains(&p.points, x)
+        } else {
+            false
+        }
+    }
+
+    /// Bounding box of the shape.
+    fn bounds(&self) -> (Vector, Vector) {
+        if let Some(r) = &self.rectangle {
+            (Vector::from(r.min), Vector::from(r.max))
+        } else if let Some(c) = &self.circle {
+            let centre = Vector::from(c.center);
+            (centre.add_scalar(-c.radius), centre.add_scalar(c.radius))
+        } else if let Some(p) = &self.polygon {
+            let mut lo = Vector::repeat(Real::INFINITY);
+            let mut hi = Vector::repeat(Real::NEG_INFINITY);
+            for v in &p.points {
+                let v = Vector::from(*v);
+                lo = lo.inf(&v);
+                hi = hi.sup(&v);
+            }
+            (lo, hi)
+        } else {
+            (Vector::zeros(), Vector::zeros())
+        }
+    }
+}
+
+fn polygon_contains(points: &[[Real; DIM]], x: &Vector) -> bool {
+    let mut inside = false;
+    let n = points.len();
+    for k in 0..n {
+        let a = points[k];
+        let b = points[(k + 1) % n];
+        if (a[1] > x[1]) != (b[1] > x[1]) {
+            let cross = a[0] + (x[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if x[0] < cross {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Which physical effects a scene has.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Effects {
+    /// Surface tension at the fluid–fluid interface.
+    #[serde(default)]
+    pub surface_tension: bool,
+    /// Dynamic contact angle at the triple line.
+    #[serde(default)]
+    pub contact_angle: bool,
+}
+
+/// Numerical settings a scene may override (the rest keep their defaults).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NumericsSpec {
+    /// δr, m.
+    pub particle_spacing: Option<Real>,
+    /// r_s/δr.
+    pub support_factor: Option<Real>,
+    /// Relative residual of the pressure solve.
+    pub ppe_tolerance: Option<Real>,
+    /// Iteration cap of the pressure solve.
+    pub ppe_max_iterations: Option<usize>,
+    /// Courant number.
+    pub cfl: Option<Real>,
+    /// Viscous number.
+    pub viscous_number: Option<Real>,
+    /// Largest internal step, s.
+    pub max_time_step: Option<Real>,
+    /// "explicit" or "implicit".
+    pub viscosity: Option<crate::settings::ViscosityScheme>,
+    /// "harmonic" or "arithmetic".
+    pub pressure_mean: Option<crate::settings::InterfaceMean>,
+    /// "harmonic" or "arithmetic".
+    pub viscosity_mean: Option<crate::settings::InterfaceMean>,
+    /// Shifting coefficient.
+    pub shifting: Option<Real>,
+    /// Worker threads (0 = all cores).
+    pub threads: Option<usize>,
+    /// "cell_list", "kd_tree" or "brute_force".
+    pub neighbour_search: Option<crate::neighbours::NeighbourAlgorithm>,
+}
+
+/// The default experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    /// End time, s.
+    pub stop_time: Real,
+    /// Time between outputs, s.
+    pub output_step: Real,
+}
+
+impl Default for Experiment {
+    fn default() -> Self {
+        Experiment { stop_time: 1.0, output_step: 0.01 }
+    }
+}
+
+/// What the scene reports.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Observable names (see [`crate::observables::NAMES`]); empty = all that apply.
+    #[serde(default)]
+    pub observables: Vec<String>,
+}
+
+/// A scene file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name.
+    pub name: String,
+    /// What the scene shows.
+    #[serde(default)]
+    pub description: String,
+    /// The box.
+    pub domain: DomainSpec,
+    /// Wall polylines.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// Fluid 1 (continuous phase).
+    pub fluid1: Fluid,
+    /// Fluid 2 (dispersed phase).
+    pub fluid2: Fluid,
+    /// Fluid regions, in order.
+    pub regions: Vec<Region>,
+    /// Gravity g, m/s².
+    #[serde(default)]
+    pub gravity: [Real; DIM],
+    /// Constant extra body acceleration a, m/s².
+    #[serde(default)]
+    pub body_acceleration: [Real; DIM],
+    /// Effects the scene has.
+    #[serde(default)]
+    pub effects: Effects,
+    /// Numerical settings.
+    #[serde(default)]
+    pub numerics: NumericsSpec,
+    /// Default experiment.
+    #[serde(default)]
+    pub experiment: Experiment,
+    /// Reported observables.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+impl Scene {
+    /// Parses and checks a scene from TOML text.
+    pub fn from_toml(text: &str) -> Result<Scene, SceneError> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let field = e.span().map(|_| String::new()).unwrap_or_default();
+            error(field, format!("scene does not parse: {}", e.message().trim()) + &location(text, e.span()))
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Reads a scene file.
+    pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| error("", format!("cannot read scene file {}: {e}", path.display())))?;
+        Scene::from_toml(&text).map_err(|e| SceneError { field: e.field, message: format!("{} ({})", e.message, path.display()) })
+    }
+
+    /// The numerical settings: scene values over the defaults.
+    pub fn numerics(&self) -> Numerics {
+        let d = Numerics::default();
+        let s = &self.numerics;
+        Numerics {
+            particle_spacing: s.particle_spacing.unwrap_or(d.particle_spacing),
+            support_factor: s.support_factor.unwrap_or(d.support_factor),
+            ppe_tolerance: s.ppe_tolerance.unwrap_or(d.ppe_tolerance),
+            ppe_max_iterations: s.ppe_max_iterations.unwrap_or(d.ppe_max_iterations),
+            cfl: s.cfl.unwrap_or(d.cfl),
+            viscous_number: s.viscous_number.unwrap_or(d.viscous_number),
+            max_time_step: s.max_time_step.unwrap_or(d.max_time_step),
+            viscosity: s.viscosity.unwrap_or(d.viscosity),
+            pressure_mean: s.pressure_mean.unwrap_or(d.pressure_mean),
+            viscosity_mean: s.viscosity_mean.unwrap_or(d.viscosity_mean),
+            shifting: s.shifting.unwrap_or(d.shifting),
+            threads: s.threads.unwrap_or(d.threads),
+            neighbour_search: s.neighbour_search.unwrap_or(d.neighbour_search),
+        }
+    }
+
+    /// The fluids and body forces.
+    pub fn physics(&self) -> Physics {
+        Physics {
+            fluids: [self.fluid1, self.fluid2],
+            gravity: Vector::from(self.gravity),
+            body_acceleration: Vector::from(self.body_acceleration),
+        }
+    }
+
+    /// The box.
+    pub fn domain(&self) -> Domain {
+        Domain { min: Vector::from(self.domain.min), max: Vector::from(self.domain.max), periodic: self.domain.periodic }
+    }
+
+    /// The wall elements.
+    pub fn walls(&self) -> Walls {
+        let domain = self.domain();
+        let lines: Vec<Polyline> = self
+            .walls
+            .iter()
+            .map(|w| Polyline {
+                points: w.points.iter().map(|p| Vector::from(*p)).collect(),
+                closed: w.closed,
+                condition: w.condition,
+                velocity: Vector::from(w.velocity),
+            })
+            .collect();
+        Walls::from_polylines(&lines, 0.5 * (domain.min + domain.max))
+    }
+
+    /// Points on the lattice of spacing δr inside the regions, at rest, p = 0.
+    pub fn seed_points(&self) -> PointCloud {
+        let domain = self.domain();
+        let spacing = self.numerics().particle_spacing;
+        let physics = self.physics();
+        let mut cloud = PointCloud::default();
+        for x in lattice(&domain.min, &domain.max, spacing) {
+            if let Some(region) = self.regions.iter().rev().find(|r| r.contains(&x)) {
+                let phase = if region.fluid == 2 { DISPERSED } else { CONTINUOUS };
+                cloud.push(x, phase, physics.fluid(phase));
+            }
+        }
+        cloud
+    }
+
+    /// A fresh run of this scene at t = 0.
+    pub fn build(&self) -> Simulation {
+        Simulation::new(self.domain(), self.walls(), self.physics(), self.numerics(), self.seed_points())
+    }
+
+    /// Sets a parameter by its FMI name (e.g. `fluid2.density`, `numerics.particle_spacing`,
+    /// `gravity_y`) from its text form, then re-checks the scene.
+    pub fn set(&mut self, name: &str, value: &str) -> Result<(), SceneError> {
+        let real = || -> Result<Real, SceneError> {
+            value.trim().parse::<Real>().map_err(|_| error(name, format!("'{value}' is not a number")))
+        };
+        let count = || -> Result<usize, SceneError> {
+            value.trim().parse::<usize>().map_err(|_| error(name, format!("'{value}' is not a non-negative integer")))
+        };
+        match name {
+            "fluid1.density" => self.fluid1.density = real()?,
+            "fluid1.viscosity" => self.fluid1.viscosity = real()?,
+            "fluid2.density" => self.fluid2.density = real()?,
+            "fluid2.viscosity" => self.fluid2.viscosity = real()?,
+            "gravity_x" => self.gravity[0] = real()?,
+            "gravity_y" => self.gravity[1] = real()?,
+            "acceleration_x" => self.body_acceleration[0] = real()?,
+            "acceleration_y" => self.body_acceleration[1] = real()?,
+            "numerics.particle_spacing" => self.numerics.particle_spacing = Some(real()?),
+            "numerics.support_factor" => self.numerics.support_factor = Some(real()?),
+            "numerics.ppe_tolerance" => self.numerics.ppe_tolerance = Some(real()?),
+            "numerics.cfl" => self.numerics.cfl = Some(real()?),
+            "numerics.shifting" => self.numerics.shifting = Some(real()?),
+            "numerics.max_time_step" => self.numerics.max_time_step = Some(real()?),
+            "numerics.threads" => self.numerics.threads = Some(count()?),
+            "numerics.viscosity" => {
+                self.numerics.viscosity = Some(match value.trim() {
+                    "explicit" => crate::settings::ViscosityScheme::Explicit,
+                    "implicit" => crate::settings::ViscosityScheme::Implicit,
+                    other => return Err(error(name, format!("'{other}' is neither 'explicit' nor 'implicit'"))),
+                })
+            }
+            "experiment.stop_time" => self.experiment.stop_time = real()?,
+            "experiment.output_step" => self.experiment.output_step = real()?,
+            _ => return Err(error(name, "no such parameter")),
+        }
+        self.validate()
+    }
+
+    /// Checks every value; the first problem found is returned.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let positive = |field: &str, v: Real| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(error(field, format!("must be a positive number, got {v}")))
+            }
+        };
+        let non_negative = |field: &str, v: Real| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(error(field, format!("must be zero or positive, got {v}")))
+            }
+        };
+        let finite = |field: &str, v: &[Real]| {
+            if v.iter().all(|c| c.is_finite()) {
+                Ok(())
+            } else {
+                Err(error(field, format!("must be finite, got {v:?}")))
+            }
+        };
+        if self.name.trim().is_empty() {
+            return Err(error("name", "must not be empty"));
+        }
+        finite("domain.min", &self.domain.min)?;
+        finite("domain.max", &self.domain.max)?;
+        for a in 0..DIM {
+            if self.domain.max[a] <= self.domain.min[a] {
+                return Err(error("domain.max", format!("must exceed domain.min along axis {a}, got {:?} vs {:?}", self.domain.max, self.domain.min)));
+            }
+        }
+        positive("fluid1.density", self.fluid1.density)?;
+        non_negative("fluid1.viscosity", self.fluid1.viscosity)?;
+        positive("fluid2.density", self.fluid2.density)?;
+        non_negative("fluid2.viscosity", self.fluid2.viscosity)?;
+        finite("gravity", &self.gravity)?;
+        finite("body_acceleration", &self.body_acceleration)?;
+        let numerics = self.numerics();
+        positive("numerics.particle_spacing", numerics.particle_spacing)?;
+        if !(numerics.support_factor >= 1.5 && numerics.support_factor <= 6.0) {
+            return Err(error("numerics.support_factor", format!("must lie in [1.5, 6], got {}", numerics.support_factor)));
+        }
+        if !(numerics.ppe_tolerance > 0.0 && numerics.ppe_tolerance < 1.0) {
+            return Err(error("numerics.ppe_tolerance", format!("must lie in (0, 1), got {}", numerics.ppe_tolerance)));
+        }
+        if !(numerics.cfl > 0.0 && numerics.cfl <= 1.0) {
+            return Err(error("numerics.cfl", format!("must lie in (0, 1], got {}", numerics.cfl)));
+        }
+        positive("numerics.viscous_number", numerics.viscous_number)?;
+        if !(numerics.max_time_step > 0.0) {
+            return Err(error("numerics.max_time_step", format!("must be positive, got {}", numerics.max_time_step)));
+        }
+        if !(0.0..=1.0).contains(&numerics.shifting) {
+            return Err(error("numerics.shifting", format!("must lie in [0, 1], got {}", numerics.shifting)));
+        }
+        if numerics.ppe_max_iterations == 0 {
+            return Err(error("numerics.ppe_max_iterations", "must be at least 1"));
+        }
+        positive("experiment.stop_time", self.experiment.stop_time)?;
+        positive("experiment.output_step", self.experiment.output_step)?;
+        let extent = self.domain().extent();
+        let cells = (0..DIM).map(|a| extent[a] / numerics.particle_spacing).product::<Real>();
+        if cells > 5e7 {
+            return Err(error("numerics.particle_spacing", format!("{} m gives {cells:.3e} points, more than 5e7", numerics.particle_spacing)));
+        }
+        if (0..DIM).any(|a| extent[a] < 2.0 * numerics.particle_spacing) {
+            return Err(error("numerics.particle_spacing", format!("{} m does not fit two points across the domain", numerics.particle_spacing)));
+        }
+        for (k, w) in self.walls.iter().enumerate() {
+            let field = format!("walls[{k}]");
+            if w.points.len() < 2 {
+                return Err(error(format!("{field}.points"), format!("needs at least 2 points, got {}", w.points.len())));
+            }
+            for (m, p) in w.points.iter().enumerate() {
+                finite(&format!("{field}.points[{m}]"), p)?;
+                if m > 0 && w.points[m - 1] == *p {
+                    return Err(error(format!("{field}.points[{m}]"), format!("repeats the previous point {p:?}")));
+                }
+            }
+            finite(&format!("{field}.velocity"), &w.velocity)?;
+        }
+        if self.regions.is_empty() {
+            return Err(error("regions", "at least one fluid region is needed"));
+        }
+        let domain = self.domain();
+        let slack = 1e-9 * extent.norm();
+        for (k, r) in self.regions.iter().enumerate() {
+            let field = format!("regions[{k}]");
+            if r.fluid != 1 && r.fluid != 2 {
+                return Err(error(format!("{field}.fluid"), format!("must be 1 or 2, got {}", r.fluid)));
+            }
+            let shapes = r.rectangle.is_some() as u8 + r.circle.is_some() as u8 + r.polygon.is_some() as u8;
+            if shapes != 1 {
+                return Err(error(field, format!("needs exactly one of rectangle, circle, polygon; got {shapes}")));
+            }
+            if let Some(c) = &r.circle {
+                finite(&format!("{field}.circle.center"), &c.center)?;
+                positive(&format!("{field}.circle.radius"), c.radius)?;
+            }
+            if let Some(rect) = &r.rectangle {
+                finite(&format!("{field}.rectangle.min"), &rect.min)?;
+                finite(&format!("{field}.rectangle.max"), &rect.max)?;
+                if (0..DIM).any(|a| rect.max[a] <= rect.min[a]) {
+                    return Err(error(format!("{field}.rectangle"), format!("max {:?} must exceed min {:?}", rect.max, rect.min)));
+                }
+            }
+            if let Some(p) = &r.polygon {
+                if p.points.len() < 3 {
+                    return Err(error(format!("{field}.polygon.points"), format!("needs at least 3 points, got {}", p.points.len())));
+                }
+                for (m, v) in p.points.iter().enumerate() {
+                    finite(&format!("{field}.polygon.points[{m}]"), v)?;
+                }
+            }
+            let (lo, hi) = r.bounds();
+            let outside_periodic_ok = |a: usize| domain.periodic[a];
+            if (0..DIM).any(|a| !outside_periodic_ok(a) && (lo[a] < domain.min[a] - slack || hi[a] > domain.max[a] + slack)) {
+                return Err(error(
+                    field,
+                    format!(
+                        "extends outside the domain: its bounds {:?}–{:?} are not within {:?}–{:?}",
+                        lo.as_slice(),
+                        hi.as_slice(),
+                        self.domain.min,
+                        self.domain.max
+                    ),
+                ));
+            }
+        }
+        if let Some(bad) = self.output.observables.iter().find(|o| !crate::observables::NAMES.contains(&o.as_str())) {
+            return Err(error("output.observables", format!("unknown observable '{bad}'; known: {}", crate::observables::NAMES.join(", "))));
+        }
+        Ok(())
+    }
+}
+
+/// " at line L, column C" for a byte span of `text`.
+fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    match span {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map(|l| l.chars().count()).unwrap_or(0) + 1;
+            format!(" (line {line}, column {column})")
+        }
+        None => String::new(),
+    }
+}

@@ -1,0 +1,130 @@
+//! Physical and numerical settings of a run (what a scene or an FMU parameter sets).
+
+use crate::math::{Real, Vector};
+use crate::neighbours::NeighbourAlgorithm;
+use crate::points::Fluid;
+
+/// How the viscous term of the prediction is integrated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscosityScheme {
+    /// Forward Euler; Δt is limited by the viscous number.
+    Explicit,
+    /// Backward Euler, one linear solve per velocity component; no viscous Δt limit.
+    Implicit,
+}
+
+/// How the coefficient of a flux term is averaged between two points of
+/// different fluids (φ = 1/ρ in the pressure equation, φ = μ in viscosity).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InterfaceMean {
+    /// (φ_i + φ_j)/2, as printed in the paper's Eq. 6.
+    Arithmetic,
+    /// 2 φ_i φ_j / (φ_i + φ_j): flux-continuous for an interface midway between the points.
+    Harmonic,
+    /// 1/(θ/φ_i + (1−θ)/φ_j) with θ where the interface cuts the pair
+    /// (see [`crate::interface`]): flux-continuous wherever it lies (the default).
+    Sharp,
+}
+
+impl InterfaceMean {
+    /// The pair coefficient of φ_i and φ_j (both ≥ 0) for a pair whose
+    /// segment has the fraction `theta` on i's side.
+    #[inline]
+    pub fn pair(self, phi_i: Real, phi_j: Real, theta: Real) -> Real {
+        if phi_i == phi_j {
+            return phi_i;
+        }
+        let theta = match self {
+            InterfaceMean::Arithmetic => return 0.5 * (phi_i + phi_j),
+            InterfaceMean::Harmonic => 0.5,
+            InterfaceMean::Sharp => theta,
+        };
+        if phi_i <= 0.0 || phi_j <= 0.0 {
+            return 0.0;
+        }
+        1.0 / (theta / phi_i + (1.0 - theta) / phi_j)
+    }
+}
+
+/// Numerical parameters.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Numerics {
+    /// Lattice spacing δr of the initial points, m.
+    pub particle_spacing: Real,
+    /// Support radius over spacing, r_s/δr.
+    pub support_factor: Real,
+    /// Relative residual at which the pressure solve stops.
+    pub ppe_tolerance: Real,
+    /// Iteration cap of the pressure solve.
+    pub ppe_max_iterations: usize,
+    /// Courant number: Δt ≤ cfl·δr/max|u|.
+    pub cfl: Real,
+    /// Viscous number: Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity only).
+    pub viscous_number: Real,
+    /// Largest internal time step, s (∞ for none).
+    pub max_time_step: Real,
+    /// Viscous integration scheme.
+    pub viscosity: ViscosityScheme,
+    /// Interface average of 1/ρ in the pressure equation.
+    pub pressure_mean: InterfaceMean,
+    /// Interface average of μ in the viscous term.
+    pub viscosity_mean: InterfaceMean,
+    /// Particle shifting coefficient (0 switches shifting off).
+    pub shifting: Real,
+    /// Worker threads, 0 = all cores.
+    pub threads: usize,
+    /// Neighbour search algorithm.
+    pub neighbour_search: NeighbourAlgorithm,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            particle_spacing: 0.01,
+            support_factor: 3.0,
+            ppe_tolerance: 1e-6,
+            ppe_max_iterations: 2000,
+            cfl: 0.2,
+            viscous_number: 0.1,
+            max_time_step: Real::INFINITY,
+            viscosity: ViscosityScheme::Explicit,
+            pressure_mean: InterfaceMean::Sharp,
+            viscosity_mean: InterfaceMean::Sharp,
+            shifting: 0.1,
+            threads: 0,
+            neighbour_search: NeighbourAlgorithm::CellList,
+        }
+    }
+}
+
+impl Numerics {
+    /// Support radius r_s, m.
+    pub fn support_radius(&self) -> Real {
+        self.support_factor * self.particle_spacing
+    }
+}
+
+/// Everything physical about a run: the two fluids and the body forces.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Physics {
+    /// Fluid 1 (continuous) and fluid 2 (dispersed).
+    pub fluids: [Fluid; 2],
+    /// Gravitational acceleration g, m/s².
+    pub gravity: Vector,
+    /// Extra body acceleration a(t), m/s² (an FMI input; constant in a scene).
+    pub body_acceleration: Vector,
+}
+
+impl Physics {
+    /// The fluid of phase `phase` (1 or 2).
+    pub fn fluid(&self, phase: u8) -> &Fluid {
+        &self.fluids[(phase as usize).clamp(1, 2) - 1]
+    }
+
+    /// g + a, m/s².
+    pub fn total_body_acceleration(&self) -> Vector {
+        self.gravity + self.body_acceleration
+    }
+}

@@ -1,0 +1,145 @@
+//! Particle shifting: keeps the point cloud regular (Fickian shifting,
+//! δx = −A r_s² ∇C with C the weight sum normalised by a perfect lattice's),
+//! tangential to the interface so that no point changes phase and the
+//! interface stays sharp, and tangential to the walls.
+
+use crate::domain::Domain;
+use crate::interface::InterfaceGeometry;
+use crate::kernel::{weight, weight_derivative};
+use crate::math::{Real, Vector, DIM};
+use crate::neighbours::Neighbours;
+use crate::operators::Operators;
+use crate::points::PointCloud;
+use crate::walls::BoundaryPoint;
+use rayon::prelude::*;
+
+/// Largest shift per step as a fraction of δr.
+pub const MAX_SHIFT: Real = 0.05;
+
+/// Σ_j W_ij of a point inside a perfect square lattice of spacing `spacing`.
+pub fn lattice_weight_sum(spacing: Real, radius: Real) -> Real {
+    let reach = (radius / spacing).ceil() as i64;
+    let mut sum = 0.0;
+    let mut index = [-reach; DIM];
+    loop {
+        let mut x = Vector::zeros();
+        for a in 0..DIM {
+            x[a] = index[a] as Real * spacing;
+        }
+        let r = x.norm();
+        if r > 0.0 {
+            sum += weight(r, radius);
+        }
+        let mut a = 0;
+        loop {
+            if a == DIM {
+                return sum;
+            }
+            index[a] += 1;
+            if index[a] > reach {
+                index[a] = -reach;
+                a += 1;
+            } else {
+                break;
+            }
+        }
+    }
+}
+
+/// Shifts the points of `cloud` (after the move). Velocities are carried unchanged.
+#[allow(clippy::too_many_arguments)]
+pub fn shift(
+    operators: &Operators,
+    neighbours: &Neighbours,
+    cloud: &mut PointCloud,
+    boundary: &[BoundaryPoint],
+    interface: &InterfaceGeometry,
+    domain: &Domain,
+    radius: Real,
+    spacing: Real,
+    coefficient: Real,
+    lattice_weight_sum: Real,
+    work: &mut Vec<Vector>,
+) {
+    let n = cloud.len();
+    work.resize(n, Vector::zeros());
+    // Boundary points come grouped by source (see `Walls::project`): the
+    // walls each point is near are a contiguous range of `boundary`.
+    let mut wall_range = vec![(0u32, 0u32); n];
+    for (k, b) in boundary.iter().enumerate() {
+        let r = &mut wall_range[b.source as usize];
+        if r.0 == r.1 {
+            *r = (k as u32, k as u32 + 1);
+        } else {
+            r.1 = k as u32 + 1;
+        }
+    }
+    let positions = &cloud.position;
+    let phase = &cloud.phase;
+    let max_shift = MAX_SHIFT * spacing;
+    work.par_iter_mut().enumerate().for_each(|(i, dx)| {
+        let xi = positions[i];
+        let mut gradient = Vector::zeros();
+        let mut interface_near = false;
+        for &j in neighbours.of(i) {
+            let j = j as usize;
+            if j >= n {
+                continue;
+            }
+            let x = domain.separation(&xi, &positions[j]);
+            let r = x.norm();
+            if r > 0.0 {
+                gradient -= weight_derivative(r, radius) * x / r;
+            }
+            interface_near |= phase[j] != phase[i];
+        }
+        let mut d = -coefficient * radius * radius * gradient / lattice_weight_sum;
+        // No motion along the interface normal or any wall normal: remove the
+        // components along an orthonormal basis of those constraint directions.
+        let mut basis: [Vector; DIM] = [Vector::zeros(); DIM];
+        let mut rank = 0;
+        let constrain = |direction: Vector, basis: &mut [Vector; DIM], rank: &mut usize| {
+            if *rank == DIM {
+                return;
+            }
+            let mut v = direction;
+            for b in basis.iter().take(*rank) {
+                v -= v.dot(b) * b;
+            }
+            let len = v.norm();
+            if len > 1e-6 {
+                basis[*rank] = v / len;
+                *rank += 1;
+            }
+        };
+        if interface_near {
+            let normal = interface.normal[i];
+            if normal.norm_squared() > 0.0 {
+                constrain(normal, &mut basis, &mut rank);
+            } else {
+                rank = DIM;
+            }
+        }
+        let (first, last) = wall_range[i];
+        for b in &boundary[first as usize..last as usize] {
+            constrain(b.normal, &mut basis, &mut rank);
+        }
+        if rank == DIM {
+            d = Vector::zeros();
+        } else {
+            for b in basis.iter().take(rank) {
+                d -= d.dot(b) * b;
+            }
+        }
+        let len = d.norm();
+        if len > max_shift {
+            d *= max_shift / len;
+        }
+        *dx = d;
+    });
+    cloud
+        .position
+        .par_iter_mut()
+        .zip(work.par_iter())
+        .for_each(|(x, d)| *x = domain.wrap(*x + d));
+}

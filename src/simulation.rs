@@ -1,0 +1,416 @@
+//! A run: the point cloud, its walls and settings, and the projection time
+//! step that advances it (method.md, "One time step").
+
+use crate::boundary::{boundary_velocity, boundary_velocity_for_divergence};
+use crate::domain::Domain;
+use crate::interface::InterfaceGeometry;
+use crate::math::{Real, Vector};
+use crate::neighbours::{NeighbourSearch, Neighbours};
+use crate::operators::Operators;
+use crate::points::PointCloud;
+use crate::pressure::PressureSolver;
+use crate::settings::{Numerics, Physics, ViscosityScheme};
+use crate::shifting;
+use crate::time_step::{self, TimeStepLimits};
+use crate::viscosity::{self, ImplicitViscosity};
+use crate::walls::{BoundaryPoint, Walls};
+use rayon::prelude::*;
+use std::fmt;
+use std::sync::Arc;
+
+/// Why a step could not be completed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverError {
+    /// The pressure solve did not reach its tolerance.
+    PressureNotConverged {
+        /// Simulated time at the start of the step, s.
+        time: Real,
+        /// Iterations taken.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: Real,
+    },
+    /// The implicit viscous solve did not reach its tolerance.
+    ViscosityNotConverged {
+        /// Simulated time at the start of the step, s.
+        time: Real,
+        /// Relative residual reached.
+        residual: Real,
+    },
+    /// A velocity, pressure or position became NaN or infinite.
+    NonFinite {
+        /// Simulated time at the start of the step, s.
+        time: Real,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Index of the first offending point.
+        point: usize,
+    },
+    /// A point left the domain through a side that is not periodic.
+    PointLeftDomain {
+        /// Simulated time at the end of the step, s.
+        time: Real,
+        /// Index of the point.
+        point: usize,
+        /// Where it went, m.
+        position: Vector,
+    },
+    /// The time step fell below the smallest allowed value.
+    TimeStepTooSmall {
+        /// Simulated time, s.
+        time: Real,
+        /// The step that the limits gave, s.
+        dt: Real,
+    },
+}
+
+impl fmt::Display for SolverError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolverError::PressureNotConverged { time, iterations, residual } => write!(
+                f,
+                "pressure solve did not converge at t = {time:.6e} s: relative residual {residual:.3e} after {iterations} iterations"
+            ),
+            SolverError::ViscosityNotConverged { time, residual } => write!(
+                f,
+                "implicit viscosity solve did not converge at t = {time:.6e} s: relative residual {residual:.3e}"
+            ),
+            SolverError::NonFinite { time, quantity, point } => {
+                write!(f, "{quantity} of point {point} is not finite at t = {time:.6e} s")
+            }
+            SolverError::PointLeftDomain { time, point, position } => write!(
+                f,
+                "point {point} left the domain at t = {time:.6e} s (at x = {:.6e}, y = {:.6e})",
+                position[0], position[1]
+            ),
+            SolverError::TimeStepTooSmall { time, dt } => {
+                write!(f, "time step {dt:.3e} s too small at t = {time:.6e} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+/// What the last internal step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepReport {
+    /// Time step taken, s.
+    pub dt: Real,
+    /// Pressure-solve iterations.
+    pub ppe_iterations: usize,
+    /// Relative residual of the pressure solve.
+    pub ppe_residual: Real,
+    /// Iterations of the implicit viscous solves (0 when explicit).
+    pub viscous_iterations: usize,
+    /// Boundary points projected on walls.
+    pub boundary_points: usize,
+    /// Points whose moment matrix needed regularisation.
+    pub regularised: usize,
+    /// Which limit set Δt.
+    pub limit: TimeStepLimits,
+}
+
+/// Scratch storage reused between steps.
+#[derive(Default)]
+struct Workspace {
+    neighbours: Neighbours,
+    operators: Operators,
+    interface: InterfaceGeometry,
+    boundary: Vec<BoundaryPoint>,
+    all_positions: Vec<Vector>,
+    all_velocity: Vec<Vector>,
+    acceleration: Vec<Vector>,
+    predicted: Vec<Vector>,
+    shift: Vec<Vector>,
+}
+
+/// A two-phase flow run.
+pub struct Simulation {
+    /// The box and its periodic axes.
+    pub domain: Domain,
+    /// The wall elements.
+    pub walls: Walls,
+    /// Fluids and body forces.
+    pub physics: Physics,
+    /// Numerical settings.
+    pub numerics: Numerics,
+    /// The fluid points.
+    pub cloud: PointCloud,
+    /// Simulated time, s.
+    pub time: Real,
+    /// Internal steps taken.
+    pub steps: u64,
+    /// What the last step did.
+    pub last_step: StepReport,
+    /// Σ_j W_ij of a point inside a perfect lattice (shifting reference).
+    lattice_weight_sum: Real,
+    search: Box<dyn NeighbourSearch>,
+    pressure: PressureSolver,
+    implicit_viscosity: ImplicitViscosity,
+    work: Workspace,
+    pool: Arc<rayon::ThreadPool>,
+}
+
+impl Simulation {
+    /// A run of `cloud` in `domain` with `walls`, starting at t = 0.
+    pub fn new(domain: Domain, walls: Walls, physics: Physics, numerics: Numerics, cloud: PointCloud) -> Self {
+        let pool = Arc::new(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(numerics.threads)
+                .thread_name(|i| format!("mpldd-worker-{i}"))
+                .build()
+                .expect("thread pool"),
+        );
+        let lattice_weight_sum = shifting::lattice_weight_sum(numerics.particle_spacing, numerics.support_radius());
+        Simulation {
+            domain,
+            walls,
+            search: numerics.neighbour_search.build(),
+            physics,
+            numerics,
+            cloud,
+            time: 0.0,
+            steps: 0,
+            last_step: StepReport::default(),
+            lattice_weight_sum,
+            pressure: PressureSolver::default(),
+            implicit_viscosity: ImplicitViscosity::default(),
+            work: Workspace::default(),
+            pool,
+        }
+    }
+
+    /// Support radius r_s, m.
+    pub fn support_radius(&self) -> Real {
+        self.numerics.support_radius()
+    }
+
+    /// The neighbour lists of the last step (fluid rows; indices ≥ cloud.len() are boundary points).
+    pub fn neighbours(&self) -> &Neighbours {
+        &self.work.neighbours
+    }
+
+    /// The boundary points of the last step.
+    pub fn boundary_points(&self) -> &[BoundaryPoint] {
+        &self.work.boundary
+    }
+
+    /// Advances to exactly `end_time`, sub-stepping with the adaptive Δt.
+    /// `on_step` is called after each step and may stop the run by returning false.
+    pub fn advance_to(&mut self, end_time: Real, mut on_step: impl FnMut(&Simulation) -> bool) -> Result<(), SolverError> {
+        let tiny = 1e-12 * end_time.abs().max(1.0);
+        while end_time - self.time > tiny {
+            let remaining = end_time - self.time;
+            let natural = self.time_step_limits().0;
+            // Split the last stretch in two rather than end with a sliver.
+            let limit = if natural < remaining && remaining < 2.0 * natural { 0.5 * remaining } else { remaining };
+            self.step(limit)?;
+            if end_time - self.time <= tiny {
+                self.time = end_time;
+            }
+            if !on_step(self) {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// The largest stable Δt now and which limit sets it.
+    pub fn time_step_limits(&self) -> (Real, TimeStepLimits) {
+        time_step::limits(&self.cloud, &self.physics, &self.numerics)
+    }
+
+    /// Takes one projection step of at most `dt_limit` seconds.
+    pub fn step(&mut self, dt_limit: Real) -> Result<StepReport, SolverError> {
+        let pool = Arc::clone(&self.pool);
+        let report = pool.install(|| self.step_in_pool(dt_limit))?;
+        self.last_step = report;
+        Ok(report)
+    }
+
+    fn step_in_pool(&mut self, dt_limit: Real) -> Result<StepReport, SolverError> {
+        let n = self.cloud.len();
+        let radius = self.support_radius();
+        let spacing = self.numerics.particle_spacing;
+        let start_time = self.time;
+        let body = self.physics.total_body_acceleration();
+
+        // 1. Boundary points, neighbours, operators.
+        let w = &mut self.work;
+        self.walls.project(&self.cloud.position, radius, &mut w.boundary);
+        w.all_positions.clear();
+        w.all_positions.extend_from_slice(&self.cloud.position);
+        w.all_positions.extend(w.boundary.iter().map(|b| b.position));
+        self.search.search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
+        w.operators.update(&w.all_positions, &w.neighbours, &self.domain, radius);
+        w.interface.update(&w.operators, &w.neighbours, &self.cloud, &w.boundary, &self.domain, spacing);
+
+        // 2. Time step.
+        let (natural_dt, mut limit) = time_step::limits(&self.cloud, &self.physics, &self.numerics);
+        let mut dt = natural_dt;
+        if dt_limit < dt {
+            dt = dt_limit;
+            limit = TimeStepLimits::CommunicationPoint;
+        }
+        if !(dt > 1e-14 * spacing.max(1e-300)) || !dt.is_finite() {
+            return Err(SolverError::TimeStepTooSmall { time: start_time, dt });
+        }
+
+        // 3. Predict u* = uⁿ + Δt [(1/ρ)∇·(μ∇u) + g + a].
+        w.all_velocity.clear();
+        w.all_velocity.extend_from_slice(&self.cloud.velocity);
+        let (walls, velocity) = (&self.walls, &self.cloud.velocity);
+        w.all_velocity
+            .extend(w.boundary.iter().map(|b| boundary_velocity(walls, b, &velocity[b.source as usize])));
+        let mut viscous_iterations = 0;
+        w.predicted.resize(n, Vector::zeros());
+        match self.numerics.viscosity {
+            ViscosityScheme::Explicit => {
+                w.acceleration.resize(n, Vector::zeros());
+                viscosity::explicit_acceleration(
+                    &w.operators,
+                    &w.neighbours,
+                    &self.cloud,
+                    &w.boundary,
+                    &w.all_velocity,
+                    self.numerics.viscosity_mean,
+                    &w.interface.fraction,
+                    &mut w.acceleration,
+                );
+                w.predicted
+                    .par_iter_mut()
+                    .zip(self.cloud.velocity.par_iter())
+                    .zip(w.acceleration.par_iter())
+                    .for_each(|((ustar, u), acc)| *ustar = u + dt * (acc + body));
+            }
+            ViscosityScheme::Implicit => {
+                let report = self.implicit_viscosity.solve(
+                    &w.operators,
+                    &w.neighbours,
+                    &self.cloud,
+                    &self.walls,
+                    &w.boundary,
+                    self.numerics.viscosity_mean,
+                    &w.interface.fraction,
+                    body,
+                    dt,
+                    self.numerics.ppe_tolerance.min(1e-8),
+                    self.numerics.ppe_max_iterations,
+                    &mut w.predicted,
+                );
+                viscous_iterations = report.iterations;
+                if !report.converged {
+                    return Err(SolverError::ViscosityNotConverged { time: start_time, residual: report.relative_residual });
+                }
+            }
+        }
+
+        // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
+        w.all_velocity.truncate(n);
+        w.all_velocity.copy_from_slice(&w.predicted);
+        let walls = &self.walls;
+        let predicted = &w.predicted;
+        w.all_velocity.extend(
+            w.boundary
+                .iter()
+                .map(|b| boundary_velocity_for_divergence(walls, b, &predicted[b.source as usize], &body, dt)),
+        );
+        let solve = self.pressure.solve(
+            &w.operators,
+            &w.neighbours,
+            &mut self.cloud,
+            &w.boundary,
+            &w.all_velocity,
+            &w.interface.fraction,
+            body,
+            dt,
+            &self.numerics,
+        );
+        if !solve.converged {
+            return Err(SolverError::PressureNotConverged {
+                time: start_time,
+                iterations: solve.iterations,
+                residual: solve.relative_residual,
+            });
+        }
+
+        // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
+        self.pressure.correct(&w.operators, &w.neighbours, &self.cloud, &w.boundary, dt, self.numerics.pressure_mean, &w.interface.fraction, &mut w.predicted);
+        std::mem::swap(&mut self.cloud.velocity, &mut w.predicted);
+        let domain = &self.domain;
+        self.cloud
+            .position
+            .par_iter_mut()
+            .zip(self.cloud.velocity.par_iter())
+            .for_each(|(x, u)| *x = domain.wrap(*x + dt * u));
+        keep_off_walls(&self.walls, &w.boundary, &mut self.cloud, spacing);
+
+        // 6. Particle shifting, tangential to interfaces and walls.
+        if self.numerics.shifting > 0.0 {
+            shifting::shift(
+                &w.operators,
+                &w.neighbours,
+                &mut self.cloud,
+                &w.boundary,
+                &w.interface,
+                &self.domain,
+                radius,
+                spacing,
+                self.numerics.shifting,
+                self.lattice_weight_sum,
+                &mut w.shift,
+            );
+        }
+
+        let report = StepReport {
+            dt,
+            ppe_iterations: solve.iterations,
+            ppe_residual: solve.relative_residual,
+            viscous_iterations,
+            boundary_points: w.boundary.len(),
+            regularised: w.operators.regularised,
+            limit,
+        };
+        self.time += dt;
+        self.steps += 1;
+        self.check(start_time)?;
+        Ok(report)
+    }
+
+    fn check(&self, start_time: Real) -> Result<(), SolverError> {
+        let c = &self.cloud;
+        if let Some(i) = c.velocity.iter().position(|u| !u.iter().all(|v| v.is_finite())) {
+            return Err(SolverError::NonFinite { time: start_time, quantity: "velocity", point: i });
+        }
+        if let Some(i) = c.pressure.iter().position(|p| !p.is_finite()) {
+            return Err(SolverError::NonFinite { time: start_time, quantity: "pressure", point: i });
+        }
+        if let Some(i) = c.position.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
+            return Err(SolverError::NonFinite { time: start_time, quantity: "position", point: i });
+        }
+        let slack = self.numerics.particle_spacing;
+        if let Some(i) = c.position.iter().position(|x| !self.domain.contains(x, slack)) {
+            return Err(SolverError::PointLeftDomain { time: self.time, point: i, position: c.position[i] });
+        }
+        Ok(())
+    }
+}
+
+/// Keeps each point at least a small gap from the walls it was projected on,
+/// removing any velocity into the wall: a safety net that should rarely act.
+fn keep_off_walls(walls: &Walls, boundary: &[BoundaryPoint], cloud: &mut PointCloud, spacing: Real) {
+    let gap = 0.1 * spacing;
+    for b in boundary {
+        let s = b.source as usize;
+        let seg = &walls.segments[b.segment as usize];
+        let d = (cloud.position[s] - seg.start).dot(&seg.normal);
+        if d < gap {
+            cloud.position[s] += (gap - d) * seg.normal;
+            let relative = (cloud.velocity[s] - seg.velocity).dot(&seg.normal);
+            if relative < 0.0 {
+                cloud.velocity[s] -= relative * seg.normal;
+            }
+        }
+    }
+}

@@ -1,0 +1,53 @@
+//! The adaptive time step: Δt = min(CFL, body force, viscous, next communication point).
+
+use crate::math::Real;
+use crate::points::PointCloud;
+use crate::settings::{Numerics, Physics, ViscosityScheme};
+use rayon::prelude::*;
+
+/// Which limit set the time step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum TimeStepLimits {
+    /// Δt ≤ cfl·δr / max|u|.
+    #[default]
+    Courant,
+    /// Δt ≤ 0.25 √(δr / |g + a|).
+    BodyForce,
+    /// Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity).
+    Viscous,
+    /// The configured largest step.
+    Maximum,
+    /// The time left to the requested end time.
+    CommunicationPoint,
+}
+
+/// The largest stable Δt, s, and the limit that sets it.
+pub fn limits(cloud: &PointCloud, physics: &Physics, numerics: &Numerics) -> (Real, TimeStepLimits) {
+    let spacing = numerics.particle_spacing;
+    let max_speed = cloud.velocity.par_iter().map(|u| u.norm()).reduce(|| 0.0, Real::max);
+    let mut best = (Real::INFINITY, TimeStepLimits::Maximum);
+    let mut consider = |dt: Real, which| {
+        if dt < best.0 {
+            best = (dt, which);
+        }
+    };
+    if max_speed > 0.0 {
+        consider(numerics.cfl * spacing / max_speed, TimeStepLimits::Courant);
+    }
+    let body = physics.total_body_acceleration().norm();
+    if body > 0.0 {
+        consider(0.25 * (spacing / body).sqrt(), TimeStepLimits::BodyForce);
+    }
+    if numerics.viscosity == ViscosityScheme::Explicit {
+        let kinematic = physics
+            .fluids
+            .iter()
+            .map(|f| f.viscosity / f.density)
+            .fold(0.0, Real::max);
+        if kinematic > 0.0 {
+            consider(numerics.viscous_number * spacing * spacing / kinematic, TimeStepLimits::Viscous);
+        }
+    }
+    consider(numerics.max_time_step, TimeStepLimits::Maximum);
+    best
+}

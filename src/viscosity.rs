@@ -1,0 +1,174 @@
+//! The viscous term (1/ρ)∇·(μ∇u) of the prediction, with Eq. 6 for ∇·(μ∇u).
+
+use crate::boundary::boundary_velocity;
+use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
+use crate::math::{Real, Vector, DIM};
+use crate::neighbours::Neighbours;
+use crate::operators::Operators;
+use crate::points::PointCloud;
+use crate::settings::InterfaceMean;
+use crate::walls::{BoundaryPoint, WallCondition, Walls};
+use rayon::prelude::*;
+
+/// μ of point or boundary point `j` (a boundary point takes its source's).
+#[inline]
+fn viscosity_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
+    let n = cloud.len();
+    if j < n {
+        cloud.viscosity[j]
+    } else {
+        cloud.viscosity[boundary[j - n].source as usize]
+    }
+}
+
+/// Explicit viscous acceleration (1/ρ_i)⟨∇·(μ∇u)⟩_i, m/s², into `out`.
+/// `velocity` holds fluid then boundary point velocities.
+pub fn explicit_acceleration(
+    operators: &Operators,
+    neighbours: &Neighbours,
+    cloud: &PointCloud,
+    boundary: &[BoundaryPoint],
+    velocity: &[Vector],
+    mean: InterfaceMean,
+    fraction: &[Real],
+    out: &mut [Vector],
+) {
+    out.par_iter_mut().enumerate().for_each(|(i, acc)| {
+        let mu_i = cloud.viscosity[i];
+        let ui = velocity[i];
+        let lap = operators.pair_laplacian_at(neighbours, i, Vector::zeros(), |pair, j| {
+            (velocity[j] - ui) * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[pair])
+        });
+        *acc = lap / cloud.density[i];
+    });
+}
+
+/// Backward-Euler viscosity: (I − Δt/ρ ∇·(μ∇))u* = uⁿ + Δt (g + a), one solve per component.
+#[derive(Default)]
+pub struct ImplicitViscosity {
+    matrix: CsrMatrix,
+    rhs: Vec<Real>,
+    component: Vec<Real>,
+    solver: BiCgStab,
+}
+
+impl ImplicitViscosity {
+    /// Solves for the predicted velocity `out`. Free-slip couplings between
+    /// components (walls not aligned with an axis) are lagged to uⁿ.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &PointCloud,
+        walls: &Walls,
+        boundary: &[BoundaryPoint],
+        mean: InterfaceMean,
+        fraction: &[Real],
+        body: Vector,
+        dt: Real,
+        tolerance: Real,
+        max_iterations: usize,
+        out: &mut [Vector],
+    ) -> SolveReport {
+        let n = cloud.len();
+        let mut total = SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+        for axis in 0..DIM {
+            self.assemble(operators, neighbours, cloud, walls, boundary, mean, fraction, body, dt, axis);
+            self.component.clear();
+            self.component.extend(cloud.velocity.iter().map(|u| u[axis]));
+            let scale = cloud.velocity.iter().map(|u| u.norm()).fold(0.0, Real::max).max(1e-30);
+            let report = self.solver.solve(&self.matrix, &self.rhs, &mut self.component, tolerance, scale, max_iterations);
+            total.iterations += report.iterations;
+            total.relative_residual = total.relative_residual.max(report.relative_residual);
+            total.converged &= report.converged;
+            for i in 0..n {
+                out[i][axis] = self.component[i];
+            }
+        }
+        total
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &mut self,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &PointCloud,
+        walls: &Walls,
+        boundary: &[BoundaryPoint],
+        mean: InterfaceMean,
+        fraction: &[Real],
+        body: Vector,
+        dt: Real,
+        axis: usize,
+    ) {
+        let n = cloud.len();
+        let m = &mut self.matrix;
+        m.offsets.clear();
+        m.offsets.push(0);
+        for i in 0..n {
+            let len = m.offsets[i] + neighbours.of(i).len() as u32 + 1;
+            m.offsets.push(len);
+        }
+        let nnz = *m.offsets.last().unwrap() as usize;
+        m.columns.resize(nnz, 0);
+        m.values.resize(nnz, 0.0);
+        m.diagonal.resize(n, 0.0);
+        self.rhs.resize(n, 0.0);
+        let col_rows = crate::operators::rows_mut(&mut m.columns, &m.offsets);
+        let val_rows = crate::operators::rows_mut(&mut m.values, &m.offsets);
+        col_rows
+            .into_par_iter()
+            .zip(val_rows)
+            .zip(m.diagonal.par_iter_mut())
+            .zip(self.rhs.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (((cols, vals), diag), rhs))| {
+                let factor = dt / cloud.density[i] * operators.laplacian_scale[i];
+                let start = neighbours.offsets[i] as usize;
+                let mu_i = cloud.viscosity[i];
+                let mut b = cloud.velocity[i][axis] + dt * body[axis];
+                let mut d = 1.0;
+                cols[0] = i as u32;
+                for (k, &j) in neighbours.of(i).iter().enumerate() {
+                    let j = j as usize;
+                    let c = factor * operators.laplacian_weight[start + k] * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[start + k]);
+                    d += c;
+                    if j < n {
+                        cols[k + 1] = j as u32;
+                        vals[k + 1] = -c;
+                    } else {
+                        let bp = &boundary[j - n];
+                        let s = bp.source as usize;
+                        let seg = &walls.segments[bp.segment as usize];
+                        match seg.condition {
+                            WallCondition::NoSlip => {
+                                cols[k + 1] = i as u32;
+                                vals[k + 1] = 0.0;
+                                b += c * seg.velocity[axis];
+                            }
+                            WallCondition::FreeSlip => {
+                                // u_b = u_s − ((u_s − u_w)·n) n: the same-axis part implicit, the rest lagged.
+                                let na = bp.normal[axis];
+                                cols[k + 1] = s as u32;
+                                vals[k + 1] = -c * (1.0 - na * na);
+                                let lagged = boundary_velocity(walls, bp, &cloud.velocity[s])[axis]
+                                    - (1.0 - na * na) * cloud.velocity[s][axis];
+                                b += c * lagged;
+                            }
+                        }
+                    }
+                }
+                vals[0] = d;
+                let mut true_diag = 0.0;
+                for (c, v) in cols.iter().zip(vals.iter()) {
+                    if *c as usize == i {
+                        true_diag += v;
+                    }
+                }
+                *diag = true_diag;
+                *rhs = b;
+            });
+    }
+}

@@ -1,0 +1,133 @@
+//! Walls as surface meshes (polylines in 2D) and the boundary points
+//! projected onto them each step (paper section 2: "solid points are
+//! determined by projecting fluid points that are adjacent to the solid").
+
+use crate::math::{Real, Vector};
+
+/// The velocity condition a wall imposes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallCondition {
+    /// The fluid sticks: u = u_wall.
+    NoSlip,
+    /// Only the normal velocity is imposed; the tangential one slips.
+    FreeSlip,
+}
+
+/// One straight wall element, with the fluid on the side of `normal`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WallSegment {
+    /// First end, m.
+    pub start: Vector,
+    /// Second end, m.
+    pub end: Vector,
+    /// Unit normal pointing into the fluid.
+    pub normal: Vector,
+    /// Velocity condition.
+    pub condition: WallCondition,
+    /// Velocity of the wall, m/s.
+    pub velocity: Vector,
+    /// Index of the polyline this element belongs to.
+    pub wall: usize,
+}
+
+/// A polyline wall as given in a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polyline {
+    /// Vertices, m.
+    pub points: Vec<Vector>,
+    /// Whether the last vertex joins the first.
+    pub closed: bool,
+    /// Velocity condition.
+    pub condition: WallCondition,
+    /// Velocity of the wall, m/s.
+    pub velocity: Vector,
+}
+
+/// A point on a wall, the projection of a fluid point within the support radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundaryPoint {
+    /// Position on the wall, m.
+    pub position: Vector,
+    /// Unit wall normal into the fluid (the element's normal).
+    pub normal: Vector,
+    /// The fluid point it was projected from.
+    pub source: u32,
+    /// Distance from the source point to the wall, m.
+    pub distance: Real,
+    /// Index of the wall element.
+    pub segment: u32,
+}
+
+/// All wall elements of a scene.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Walls {
+    /// The straight elements.
+    pub segments: Vec<WallSegment>,
+}
+
+impl Walls {
+    /// Elements of the given polylines. Each element's normal points to the
+    /// side facing `interior`, a point inside the fluid (the domain centre for
+    /// the box-shaped scenes).
+    pub fn from_polylines(lines: &[Polyline], interior: Vector) -> Walls {
+        let mut segments = Vec::new();
+        for (w, line) in lines.iter().enumerate() {
+            let n = line.points.len();
+            let count = if line.closed { n } else { n.saturating_sub(1) };
+            for k in 0..count {
+                let a = line.points[k];
+                let b = line.points[(k + 1) % n];
+                let t = b - a;
+                let mut normal = Vector::new(-t[1], t[0]).normalize();
+                let mid = 0.5 * (a + b);
+                if (interior - mid).dot(&normal) < 0.0 {
+                    normal = -normal;
+                }
+                segments.push(WallSegment {
+                    start: a,
+                    end: b,
+                    normal,
+                    condition: line.condition,
+                    velocity: line.velocity,
+                    wall: w,
+                });
+            }
+        }
+        Walls { segments }
+    }
+
+    /// Whether the scene has walls.
+    pub fn is_empty(&self) -> bool {
+        self.segments.is_empty()
+    }
+
+    /// Projects every fluid point within `radius` of a wall element (in front
+    /// of it, with the foot inside the element) onto that element.
+    pub fn project(&self, positions: &[Vector], radius: Real, out: &mut Vec<BoundaryPoint>) {
+        out.clear();
+        if self.segments.is_empty() {
+            return;
+        }
+        for (i, x) in positions.iter().enumerate() {
+            for (s, seg) in self.segments.iter().enumerate() {
+                let d = (x - seg.start).dot(&seg.normal);
+                if d < 0.0 || d >= radius {
+                    continue;
+                }
+                let t = seg.end - seg.start;
+                let along = (x - seg.start).dot(&t) / t.norm_squared();
+                if !(0.0..=1.0).contains(&along) {
+                    continue;
+                }
+                out.push(BoundaryPoint {
+                    position: seg.start + along * t,
+                    normal: seg.normal,
+                    source: i as u32,
+                    distance: d,
+                    segment: s as u32,
+                });
+            }
+        }
+    }
+}
