@@ -1,14 +1,16 @@
 //! Values carried by the boundary points (projections of fluid points onto walls).
 //!
-//! Boundary point b with source fluid point s, at distance d_b from it along
-//! the wall normal n_b (into the fluid), carries:
-//! - in the viscous term, the wall's velocity (no-slip), or the source's
-//!   tangential velocity plus the wall's normal velocity (free slip);
+//! Boundary point b is the mirror image of its source fluid point s through
+//! a wall element (unit normal n into the fluid, s at distance d from it).
+//! It carries:
+//! - in the viscous term, the reflected velocity: no-slip 2u_w − u_s (so the
+//!   wall's velocity is the mean), free slip the source's tangential velocity
+//!   with the normal part reflected about the wall's;
 //! - in the divergence of the predicted velocity u*, the source's tangential
-//!   velocity and the normal velocity the wall has before the correction,
-//!   u_w·n + Δt (g + a)·n, so that after the correction the wall's normal
-//!   velocity is its own;
-//! - pressure p_b = p_s − d_b ρ_s (g + a)·n_b, the Neumann condition
+//!   velocity and the normal part reflected about the normal velocity the
+//!   wall has before the correction, u_w·n + Δt (g + a)·n, so that after the
+//!   correction the wall's normal velocity is its own;
+//! - pressure p_b = p_s − 2d ρ_s (g + a)·n, the Neumann condition
 //!   ∂p/∂n = ρ (g + a)·n of a wall at rest (method.md), eliminated onto the
 //!   source point.
 //!
@@ -23,10 +25,10 @@ use crate::walls::{BoundaryPoint, WallCondition, Walls};
 pub fn boundary_velocity(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vector) -> Vector {
     let seg = &walls.segments[b.segment as usize];
     match seg.condition {
-        WallCondition::NoSlip => seg.velocity,
+        WallCondition::NoSlip => 2.0 * seg.velocity - source_velocity,
         WallCondition::FreeSlip => {
             let relative = source_velocity - seg.velocity;
-            source_velocity - relative.dot(&b.normal) * b.normal
+            source_velocity - 2.0 * relative.dot(&b.normal) * b.normal
         }
     }
 }
@@ -34,14 +36,20 @@ pub fn boundary_velocity(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vec
 /// Velocity of boundary point `b` in the divergence of u*, for body acceleration
 /// `body` = g + a and time step `dt`.
 #[inline]
-pub fn boundary_velocity_for_divergence(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vector, body: &Vector, dt: Real) -> Vector {
+pub fn boundary_velocity_for_divergence(
+    walls: &Walls,
+    b: &BoundaryPoint,
+    source_velocity: &Vector,
+    body: &Vector,
+    dt: Real,
+) -> Vector {
     let seg = &walls.segments[b.segment as usize];
-    let normal_velocity = seg.velocity.dot(&b.normal) + dt * body.dot(&b.normal);
-    source_velocity + (normal_velocity - source_velocity.dot(&b.normal)) * b.normal
+    let wall_normal_velocity = seg.velocity.dot(&b.normal) + dt * body.dot(&b.normal);
+    source_velocity + 2.0 * (wall_normal_velocity - source_velocity.dot(&b.normal)) * b.normal
 }
 
-/// The constant q_b = −d_b ρ_s (g + a)·n_b in p_b = p_s + q_b, Pa.
+/// The constant q_b = −2d_b ρ_s (g + a)·n_b in p_b = p_s + q_b, Pa.
 #[inline]
 pub fn pressure_offset(b: &BoundaryPoint, source_density: Real, body: &Vector) -> Real {
-    -b.distance * source_density * body.dot(&b.normal)
+    -2.0 * b.distance * source_density * body.dot(&b.normal)
 }

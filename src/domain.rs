@@ -16,7 +16,11 @@ pub struct Domain {
 impl Domain {
     /// A box without periodic directions.
     pub fn new(min: Vector, max: Vector) -> Self {
-        Domain { min, max, periodic: [false; DIM] }
+        Domain {
+            min,
+            max,
+            periodic: [false; DIM],
+        }
     }
 
     /// Edge lengths of the box, m.

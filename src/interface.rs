@@ -98,14 +98,19 @@ impl InterfaceGeometry {
                 *flag = count > 0;
                 if any_cross {
                     let g = operators.gradient_at(neighbours, i, |j| {
-                        (phase_of(cloud, boundary, j) == DISPERSED) as u8 as Real - (pi == DISPERSED) as u8 as Real
+                        (phase_of(cloud, boundary, j) == DISPERSED) as u8 as Real
+                            - (pi == DISPERSED) as u8 as Real
                     });
                     let len = g.norm();
                     *normal = if len > 0.0 { g / len } else { Vector::zeros() };
                 } else {
                     *normal = Vector::zeros();
                 }
-                *offset = if count > 0 { sum / count as Real } else { Vector::zeros() };
+                *offset = if count > 0 {
+                    sum / count as Real
+                } else {
+                    Vector::zeros()
+                };
                 count.min(1)
             })
             .sum();
@@ -118,48 +123,51 @@ impl InterfaceGeometry {
         let chi_normal = self.normal.clone();
         let plane_offset = &self.plane_offset;
         let is_interface = &self.is_interface_point;
-        self.normal.par_iter_mut().enumerate().for_each(|(i, normal)| {
-            if !is_interface[i] || chi_normal[i].norm_squared() == 0.0 {
-                return;
-            }
-            let start = neighbours.offsets[i] as usize;
-            let mut points = vec![plane_offset[i]];
-            for (k, &j) in neighbours.of(i).iter().enumerate() {
-                let j = j as usize;
-                if j < n && is_interface[j] {
-                    points.push(operators.separation[start + k] + plane_offset[j]);
+        self.normal
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, normal)| {
+                if !is_interface[i] || chi_normal[i].norm_squared() == 0.0 {
+                    return;
                 }
-            }
-            if points.len() < DIM {
-                return;
-            }
-            let centroid: Vector = points.iter().sum::<Vector>() / points.len() as Real;
-            let mut covariance = Matrix::zeros();
-            for p in &points {
-                let d = p - centroid;
-                covariance += d * d.transpose();
-            }
-            let eigen = covariance.symmetric_eigen();
-            let (mut smallest, mut second) = (0, 1);
-            if eigen.eigenvalues[1] < eigen.eigenvalues[0] {
-                std::mem::swap(&mut smallest, &mut second);
-            }
-            for k in 2..DIM {
-                if eigen.eigenvalues[k] < eigen.eigenvalues[smallest] {
-                    smallest = k;
+                let start = neighbours.offsets[i] as usize;
+                let mut points = vec![plane_offset[i]];
+                for (k, &j) in neighbours.of(i).iter().enumerate() {
+                    let j = j as usize;
+                    if j < n && is_interface[j] {
+                        points.push(operators.separation[start + k] + plane_offset[j]);
+                    }
                 }
-            }
-            // Only trust a fit whose points spread along the interface.
-            let spread = eigen.eigenvalues.iter().cloned().fold(0.0, Real::max);
-            if spread <= 4.0 * eigen.eigenvalues[smallest] {
-                return;
-            }
-            let mut fitted: Vector = eigen.eigenvectors.column(smallest).into_owned();
-            if fitted.dot(&chi_normal[i]) < 0.0 {
-                fitted = -fitted;
-            }
-            *normal = fitted;
-        });
+                if points.len() < DIM {
+                    return;
+                }
+                let centroid: Vector = points.iter().sum::<Vector>() / points.len() as Real;
+                let mut covariance = Matrix::zeros();
+                for p in &points {
+                    let d = p - centroid;
+                    covariance += d * d.transpose();
+                }
+                let eigen = covariance.symmetric_eigen();
+                let (mut smallest, mut second) = (0, 1);
+                if eigen.eigenvalues[1] < eigen.eigenvalues[0] {
+                    std::mem::swap(&mut smallest, &mut second);
+                }
+                for k in 2..DIM {
+                    if eigen.eigenvalues[k] < eigen.eigenvalues[smallest] {
+                        smallest = k;
+                    }
+                }
+                // Only trust a fit whose points spread along the interface.
+                let spread = eigen.eigenvalues.iter().cloned().fold(0.0, Real::max);
+                if spread <= 4.0 * eigen.eigenvalues[smallest] {
+                    return;
+                }
+                let mut fitted: Vector = eigen.eigenvectors.column(smallest).into_owned();
+                if fitted.dot(&chi_normal[i]) < 0.0 {
+                    fitted = -fitted;
+                }
+                *normal = fitted;
+            });
 
         // Points near but not at the interface take the plane of the nearest interface point.
         let normal = &self.normal;

@@ -2,21 +2,21 @@
 //! by multiphase Lagrangian Differencing Dynamics (MP-LDD).
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod boundary;
 pub mod domain;
 pub mod interface;
-pub mod math;
-pub mod neighbours;
-pub mod points;
-pub mod boundary;
 pub mod kernel;
 pub mod linear_solver;
+pub mod math;
+pub mod neighbours;
+pub mod observables;
 pub mod operators;
+pub mod points;
 pub mod pressure;
+pub mod scene;
 pub mod settings;
 pub mod shifting;
 pub mod simulation;
 pub mod time_step;
 pub mod viscosity;
 pub mod walls;
-pub mod observables;
-pub mod scene;

@@ -24,14 +24,17 @@ impl CsrMatrix {
 
     /// y = A x.
     pub fn multiply(&self, x: &[Real], y: &mut [Real]) {
-        y.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, yi)| {
-            let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-            let mut s = 0.0;
-            for k in a..b {
-                s += self.values[k] * x[self.columns[k] as usize];
-            }
-            *yi = s;
-        });
+        y.par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, yi)| {
+                let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+                let mut s = 0.0;
+                for k in a..b {
+                    s += self.values[k] * x[self.columns[k] as usize];
+                }
+                *yi = s;
+            });
     }
 }
 
@@ -61,7 +64,11 @@ pub struct BiCgStab {
 }
 
 fn dot(a: &[Real], b: &[Real]) -> Real {
-    a.par_iter().zip(b.par_iter()).with_min_len(1024).map(|(x, y)| x * y).sum()
+    a.par_iter()
+        .zip(b.par_iter())
+        .with_min_len(1024)
+        .map(|(x, y)| x * y)
+        .sum()
 }
 
 impl BiCgStab {
@@ -77,26 +84,53 @@ impl BiCgStab {
         max_iterations: usize,
     ) -> SolveReport {
         let n = a.rows();
-        for v in [&mut self.r, &mut self.r0, &mut self.p, &mut self.v, &mut self.s, &mut self.t, &mut self.y, &mut self.z] {
+        for v in [
+            &mut self.r,
+            &mut self.r0,
+            &mut self.p,
+            &mut self.v,
+            &mut self.s,
+            &mut self.t,
+            &mut self.y,
+            &mut self.z,
+        ] {
             v.clear();
             v.resize(n, 0.0);
         }
         self.inverse_diagonal.clear();
-        self.inverse_diagonal
-            .extend(a.diagonal.iter().map(|&d| if d != 0.0 { 1.0 / d } else { 1.0 }));
+        self.inverse_diagonal.extend(
+            a.diagonal
+                .iter()
+                .map(|&d| if d != 0.0 { 1.0 / d } else { 1.0 }),
+        );
 
         let b_norm = dot(b, b).sqrt();
-        let reference = if b_norm > 0.0 { b_norm } else { scale.max(Real::MIN_POSITIVE) };
+        let reference = if b_norm > 0.0 {
+            b_norm
+        } else {
+            scale.max(Real::MIN_POSITIVE)
+        };
         let target = tolerance * reference;
 
         a.multiply(x, &mut self.r);
-        self.r.par_iter_mut().zip(b.par_iter()).for_each(|(r, b)| *r = b - *r);
+        self.r
+            .par_iter_mut()
+            .zip(b.par_iter())
+            .for_each(|(r, b)| *r = b - *r);
         let mut r_norm = dot(&self.r, &self.r).sqrt();
         if !r_norm.is_finite() {
-            return SolveReport { iterations: 0, relative_residual: Real::NAN, converged: false };
+            return SolveReport {
+                iterations: 0,
+                relative_residual: Real::NAN,
+                converged: false,
+            };
         }
         if r_norm <= target {
-            return SolveReport { iterations: 0, relative_residual: r_norm / reference, converged: true };
+            return SolveReport {
+                iterations: 0,
+                relative_residual: r_norm / reference,
+                converged: true,
+            };
         }
         self.r0.copy_from_slice(&self.r);
         let (mut rho, mut alpha, mut omega) = (1.0, 1.0, 1.0);
@@ -127,7 +161,11 @@ impl BiCgStab {
             a.multiply(&self.y, &mut self.v);
             let r0v = dot(&self.r0, &self.v);
             if r0v == 0.0 || !r0v.is_finite() {
-                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: false };
+                return SolveReport {
+                    iterations: iteration,
+                    relative_residual: r_norm / reference,
+                    converged: false,
+                };
             }
             alpha = rho / r0v;
             self.s
@@ -137,8 +175,14 @@ impl BiCgStab {
                 .for_each(|((s, r), v)| *s = r - alpha * v);
             let s_norm = dot(&self.s, &self.s).sqrt();
             if s_norm <= target {
-                x.par_iter_mut().zip(self.y.par_iter()).for_each(|(x, y)| *x += alpha * y);
-                return SolveReport { iterations: iteration, relative_residual: s_norm / reference, converged: true };
+                x.par_iter_mut()
+                    .zip(self.y.par_iter())
+                    .for_each(|(x, y)| *x += alpha * y);
+                return SolveReport {
+                    iterations: iteration,
+                    relative_residual: s_norm / reference,
+                    converged: true,
+                };
             }
             self.z
                 .par_iter_mut()
@@ -147,7 +191,11 @@ impl BiCgStab {
                 .for_each(|((z, s), d)| *z = s * d);
             a.multiply(&self.z, &mut self.t);
             let tt = dot(&self.t, &self.t);
-            omega = if tt > 0.0 { dot(&self.t, &self.s) / tt } else { 0.0 };
+            omega = if tt > 0.0 {
+                dot(&self.t, &self.s) / tt
+            } else {
+                0.0
+            };
             x.par_iter_mut()
                 .zip(self.y.par_iter())
                 .zip(self.z.par_iter())
@@ -159,16 +207,32 @@ impl BiCgStab {
                 .for_each(|((r, s), t)| *r = s - omega * t);
             r_norm = dot(&self.r, &self.r).sqrt();
             if !r_norm.is_finite() {
-                return SolveReport { iterations: iteration, relative_residual: Real::NAN, converged: false };
+                return SolveReport {
+                    iterations: iteration,
+                    relative_residual: Real::NAN,
+                    converged: false,
+                };
             }
             if r_norm <= target {
-                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: true };
+                return SolveReport {
+                    iterations: iteration,
+                    relative_residual: r_norm / reference,
+                    converged: true,
+                };
             }
             if omega == 0.0 {
-                return SolveReport { iterations: iteration, relative_residual: r_norm / reference, converged: false };
+                return SolveReport {
+                    iterations: iteration,
+                    relative_residual: r_norm / reference,
+                    converged: false,
+                };
             }
         }
-        SolveReport { iterations: max_iterations, relative_residual: r_norm / reference, converged: false }
+        SolveReport {
+            iterations: max_iterations,
+            relative_residual: r_norm / reference,
+            converged: false,
+        }
     }
 }
 
@@ -207,7 +271,11 @@ mod tests {
         let mut x = vec![0.0; n];
         let report = BiCgStab::default().solve(&a, &b, &mut x, 1e-10, 1.0, 1000);
         assert!(report.converged, "{report:?}");
-        let err = x.iter().zip(&exact).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
+        let err = x
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, Real::max);
         assert!(err < 1e-8, "max error {err}");
         // A warm start at the solution takes no iteration.
         let again = BiCgStab::default().solve(&a, &b, &mut x, 1e-8, 1.0, 1000);

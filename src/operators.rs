@@ -85,14 +85,20 @@ pub fn renormalisation_tensor(moment: &Matrix) -> (Matrix, bool) {
         }
     }
     let inverse_values = lifted.map(|v| 1.0 / v);
-    let inv = eigen.eigenvectors * Matrix::from_diagonal(&inverse_values) * eigen.eigenvectors.transpose();
+    let inv = eigen.eigenvectors
+        * Matrix::from_diagonal(&inverse_values)
+        * eigen.eigenvectors.transpose();
     (inv, changed)
 }
 
 /// Weights c_ij = W_ij p(x_ij)·α with p = (x, x⊗x) such that Σ_j c_ij (f_j − f_i)
 /// is the Laplacian of every quadratic f (a second-order least-squares
 /// Laplacian). Written to `out`; false when the moment matrix is singular.
-pub fn least_squares_laplacian_weights(separation: &[Vector], weight: &[Real], out: &mut [Real]) -> bool {
+pub fn least_squares_laplacian_weights(
+    separation: &[Vector],
+    weight: &[Real],
+    out: &mut [Real],
+) -> bool {
     let terms = DIM + DIM * (DIM + 1) / 2;
     let basis = |x: &Vector| {
         let mut p = nalgebra::DVector::<Real>::zeros(terms);
@@ -137,7 +143,13 @@ pub fn least_squares_laplacian_weights(separation: &[Vector], weight: &[Real], o
 impl Operators {
     /// Recomputes every operator quantity for the first `neighbours.len()`
     /// points of `positions`, with support radius `radius`.
-    pub fn update(&mut self, positions: &[Vector], neighbours: &Neighbours, domain: &Domain, radius: Real) {
+    pub fn update(
+        &mut self,
+        positions: &[Vector],
+        neighbours: &Neighbours,
+        domain: &Domain,
+        radius: Real,
+    ) {
         let n = neighbours.len();
         let pairs = neighbours.pair_count();
         self.renormalisation_tensor.resize(n, Matrix::zeros());
@@ -195,7 +207,11 @@ impl Operators {
                 }
                 *b = inv;
                 *o = offset;
-                *scale = if norm > 0.0 { 2.0 * DIM as Real / norm } else { 0.0 };
+                *scale = if norm > 0.0 {
+                    2.0 * DIM as Real / norm
+                } else {
+                    0.0
+                };
                 (was_regularised as usize, fallback as usize)
             })
             .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
@@ -212,17 +228,29 @@ impl Operators {
 
     /// B_i Σ_j W_ij x_ij Δ_j for a per-neighbour difference Δ_j given by `difference(j)`.
     #[inline]
-    pub fn gradient_at(&self, neighbours: &Neighbours, i: usize, mut difference: impl FnMut(usize) -> Real) -> Vector {
+    pub fn gradient_at(
+        &self,
+        neighbours: &Neighbours,
+        i: usize,
+        mut difference: impl FnMut(usize) -> Real,
+    ) -> Vector {
         self.pair_gradient_at(neighbours, i, |_, j| difference(j))
     }
 
     /// As [`Operators::gradient_at`], with `difference(pair, j)` also given the pair's CSR index.
     #[inline]
-    pub fn pair_gradient_at(&self, neighbours: &Neighbours, i: usize, mut difference: impl FnMut(usize, usize) -> Real) -> Vector {
+    pub fn pair_gradient_at(
+        &self,
+        neighbours: &Neighbours,
+        i: usize,
+        mut difference: impl FnMut(usize, usize) -> Real,
+    ) -> Vector {
         let start = neighbours.offsets[i] as usize;
         let mut sum = Vector::zeros();
         for (k, &j) in neighbours.of(i).iter().enumerate() {
-            sum += self.weight[start + k] * difference(start + k, j as usize) * self.separation[start + k];
+            sum += self.weight[start + k]
+                * difference(start + k, j as usize)
+                * self.separation[start + k];
         }
         self.renormalisation_tensor[i] * sum
     }
@@ -230,18 +258,30 @@ impl Operators {
     /// ⟨∇u⟩_i, the velocity gradient tensor (∂u_a/∂x_b), from a per-neighbour
     /// vector difference `difference(j)` = u_j − u_i.
     #[inline]
-    pub fn vector_gradient_at(&self, neighbours: &Neighbours, i: usize, mut difference: impl FnMut(usize) -> Vector) -> Matrix {
+    pub fn vector_gradient_at(
+        &self,
+        neighbours: &Neighbours,
+        i: usize,
+        mut difference: impl FnMut(usize) -> Vector,
+    ) -> Matrix {
         let start = neighbours.offsets[i] as usize;
         let mut sum = Matrix::zeros();
         for (k, &j) in neighbours.of(i).iter().enumerate() {
-            sum += (self.weight[start + k] * difference(j as usize)) * self.separation[start + k].transpose();
+            sum += (self.weight[start + k] * difference(j as usize))
+                * self.separation[start + k].transpose();
         }
         sum * self.renormalisation_tensor[i]
     }
 
     /// ⟨∇·(φ∇f)⟩_i (Eq. 6) from per-neighbour terms φ_ij (f_j − f_i) given by `flux(j)`.
     #[inline]
-    pub fn laplacian_at<T>(&self, neighbours: &Neighbours, i: usize, zero: T, mut flux: impl FnMut(usize) -> T) -> T
+    pub fn laplacian_at<T>(
+        &self,
+        neighbours: &Neighbours,
+        i: usize,
+        zero: T,
+        mut flux: impl FnMut(usize) -> T,
+    ) -> T
     where
         T: std::ops::Add<Output = T> + std::ops::Mul<Real, Output = T>,
     {
@@ -250,7 +290,13 @@ impl Operators {
 
     /// As [`Operators::laplacian_at`], with `flux(pair, j)` also given the pair's CSR index.
     #[inline]
-    pub fn pair_laplacian_at<T>(&self, neighbours: &Neighbours, i: usize, zero: T, mut flux: impl FnMut(usize, usize) -> T) -> T
+    pub fn pair_laplacian_at<T>(
+        &self,
+        neighbours: &Neighbours,
+        i: usize,
+        zero: T,
+        mut flux: impl FnMut(usize, usize) -> T,
+    ) -> T
     where
         T: std::ops::Add<Output = T> + std::ops::Mul<Real, Output = T>,
     {
@@ -276,7 +322,9 @@ mod tests {
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         lattice(&Vector::new(0.0, 0.0), &Vector::new(1.0, 1.0), h)
             .into_iter()
-            .map(|x| x + Vector::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)) * (jitter * h))
+            .map(|x| {
+                x + Vector::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)) * (jitter * h)
+            })
             .collect()
     }
 
@@ -303,7 +351,10 @@ mod tests {
         let h = 1.0 / 30.0;
         let points = cloud(h, 0.3, 1);
         let (nb, ops) = operators_of(&points, 3.0 * h);
-        let f: Vec<Real> = points.iter().map(|x| 2.0 + 3.0 * x[0] - 1.5 * x[1]).collect();
+        let f: Vec<Real> = points
+            .iter()
+            .map(|x| 2.0 + 3.0 * x[0] - 1.5 * x[1])
+            .collect();
         let mut worst: Real = 0.0;
         let mut worst_offset: Real = 0.0;
         for i in 0..points.len() {
@@ -312,7 +363,9 @@ mod tests {
             // Σ_j L_ij x_ij = 0.
             let s = nb.of(i).len();
             let start = nb.offsets[i] as usize;
-            let sum: Vector = (0..s).map(|k| ops.laplacian_weight[start + k] * ops.separation[start + k]).sum();
+            let sum: Vector = (0..s)
+                .map(|k| ops.laplacian_weight[start + k] * ops.separation[start + k])
+                .sum();
             if !near_corner(&points[i], 2.0 * h) {
                 worst_offset = worst_offset.max(sum.norm() / h);
             }
@@ -329,7 +382,10 @@ mod tests {
         let (nb, ops) = operators_of(&points, 3.0 * h);
         // f = 5 |x − c|² + linear: ∇²f = 2d·5 everywhere, on any point set.
         let c = Vector::new(0.3, 0.7);
-        let f: Vec<Real> = points.iter().map(|x| 5.0 * (x - c).norm_squared() + x[0] - 4.0 * x[1]).collect();
+        let f: Vec<Real> = points
+            .iter()
+            .map(|x| 5.0 * (x - c).norm_squared() + x[0] - 4.0 * x[1])
+            .collect();
         let mut worst: Real = 0.0;
         for i in 0..points.len() {
             let lap = ops.laplacian_at(&nb, i, 0.0, |j| f[j] - f[i]);
@@ -340,12 +396,19 @@ mod tests {
             }
             worst = worst.max((lap - 20.0).abs());
         }
-        assert!(ops.laplacian_fallbacks <= 8, "{} fallbacks", ops.laplacian_fallbacks);
+        assert!(
+            ops.laplacian_fallbacks <= 8,
+            "{} fallbacks",
+            ops.laplacian_fallbacks
+        );
         assert!(worst < 1e-8, "Laplacian error {worst}");
         // And for any quadratic on a lattice, whose second moments are isotropic.
         let points = cloud(h, 0.0, 0);
         let (nb, ops) = operators_of(&points, 3.0 * h);
-        let f: Vec<Real> = points.iter().map(|x| 3.0 * x[0] * x[0] + 2.0 * x[0] * x[1] - x[1] * x[1]).collect();
+        let f: Vec<Real> = points
+            .iter()
+            .map(|x| 3.0 * x[0] * x[0] + 2.0 * x[0] * x[1] - x[1] * x[1])
+            .collect();
         for i in 0..points.len() {
             if interior(&points[i], 3.0 * h) {
                 let lap = ops.laplacian_at(&nb, i, 0.0, |j| f[j] - f[i]);
@@ -366,7 +429,10 @@ mod tests {
                 continue;
             }
             let g = ops.gradient_at(&nb, i, |j| values[j] - values[i]);
-            let exact = Vector::new(2.0 * (2.0 * x[0]).cos() * (3.0 * x[1]).cos(), -3.0 * (2.0 * x[0]).sin() * (3.0 * x[1]).sin());
+            let exact = Vector::new(
+                2.0 * (2.0 * x[0]).cos() * (3.0 * x[1]).cos(),
+                -3.0 * (2.0 * x[0]).sin() * (3.0 * x[1]).sin(),
+            );
             eg = eg.max((g - exact).norm());
             let lap = ops.laplacian_at(&nb, i, 0.0, |j| values[j] - values[i]);
             el = el.max((lap + 13.0 * f(x)).abs());
@@ -378,7 +444,11 @@ mod tests {
     fn observed_order_of_convergence() {
         let coarse = 1.0 / 40.0;
         let fine = 1.0 / 80.0;
-        for (label, jitter) in [("lattice", 0.0), ("jittered 0.1δr", 0.1), ("jittered 0.3δr", 0.3)] {
+        for (label, jitter) in [
+            ("lattice", 0.0),
+            ("jittered 0.1δr", 0.1),
+            ("jittered 0.3δr", 0.3),
+        ] {
             let (g1, l1) = smooth_field_errors(coarse, jitter);
             let (g2, l2) = smooth_field_errors(fine, jitter);
             let order_g = (g1 / g2).log2();

@@ -12,6 +12,7 @@ pub const DISPERSED: Phase = 2;
 
 /// Material properties of one fluid.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Fluid {
     /// Density ρ, kg/m³.
     pub density: Real,

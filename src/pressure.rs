@@ -77,18 +77,39 @@ impl PressureSolver {
     ) -> SolveReport {
         let n = cloud.len();
         if n == 0 {
-            return SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+            return SolveReport {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+            };
         }
         self.boundary_offset.clear();
-        self.boundary_offset
-            .extend(boundary.iter().map(|b| pressure_offset(b, cloud.density[b.source as usize], &body)));
-        self.assemble(operators, neighbours, cloud, boundary, velocity, fraction, dt, numerics.pressure_mean);
+        self.boundary_offset.extend(
+            boundary
+                .iter()
+                .map(|b| pressure_offset(b, cloud.density[b.source as usize], &body)),
+        );
+        self.assemble(
+            operators,
+            neighbours,
+            cloud,
+            boundary,
+            velocity,
+            fraction,
+            dt,
+            numerics.pressure_mean,
+        );
         self.solution.clear();
         self.solution.extend_from_slice(&cloud.pressure);
         // Scale for an all-zero right-hand side: the pressure differences present.
         let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
-        let q_max = self.boundary_offset.iter().map(|q| q.abs()).fold(0.0, Real::max);
-        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real * (p_max + q_max).max(1e-30);
+        let q_max = self
+            .boundary_offset
+            .iter()
+            .map(|q| q.abs())
+            .fold(0.0, Real::max);
+        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
+            * (p_max + q_max).max(1e-30);
         let report = self.solver.solve(
             &self.matrix,
             &self.rhs,
@@ -142,7 +163,9 @@ impl PressureSolver {
                 let rho_i = cloud.density[i];
                 let scale = operators.laplacian_scale[i];
                 let ui = velocity[i];
-                let divergence = operators.vector_gradient_at(neighbours, i, |j| velocity[j] - ui).trace();
+                let divergence = operators
+                    .vector_gradient_at(neighbours, i, |j| velocity[j] - ui)
+                    .trace();
                 // Rows hold −⟨∇·(φ∇p)⟩ so the diagonal is positive.
                 let mut b = -divergence / dt;
                 let mut d = 0.0;
@@ -151,7 +174,12 @@ impl PressureSolver {
                     let j = j as usize;
                     let c = scale
                         * operators.laplacian_weight[start + k]
-                        * inverse_density_mean(mean, rho_i, density_of(cloud, boundary, j), fraction[start + k]);
+                        * inverse_density_mean(
+                            mean,
+                            rho_i,
+                            density_of(cloud, boundary, j),
+                            fraction[start + k],
+                        );
                     d += c;
                     if j < n {
                         cols[k + 1] = j as u32;
@@ -174,7 +202,11 @@ impl PressureSolver {
         // Pin the pressure level: one point keeps its previous pressure.
         let k = PINNED_POINT;
         let (a, e) = (m.offsets[k] as usize, m.offsets[k + 1] as usize);
-        let pin = if m.diagonal[k] != 0.0 { m.diagonal[k].abs() } else { 1.0 };
+        let pin = if m.diagonal[k] != 0.0 {
+            m.diagonal[k].abs()
+        } else {
+            1.0
+        };
         for idx in a..e {
             m.values[idx] = 0.0;
         }
@@ -199,7 +231,10 @@ impl PressureSolver {
     ) {
         let offsets = &self.boundary_offset;
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
-            *u -= dt * pressure_acceleration(operators, neighbours, cloud, boundary, offsets, mean, fraction, i);
+            *u -= dt
+                * pressure_acceleration(
+                    operators, neighbours, cloud, boundary, offsets, mean, fraction, i,
+                );
         });
     }
 }
@@ -221,7 +256,8 @@ pub fn pressure_acceleration(
     let rho_i = cloud.density[i];
     operators.pair_gradient_at(neighbours, i, |pair, j| {
         if j < n {
-            (cloud.pressure[j] - p_i) * inverse_density_mean(mean, rho_i, cloud.density[j], fraction[pair])
+            (cloud.pressure[j] - p_i)
+                * inverse_density_mean(mean, rho_i, cloud.density[j], fraction[pair])
         } else {
             let s = boundary[j - n].source as usize;
             let p_b = cloud.pressure[s] + boundary_offset[j - n];

@@ -34,7 +34,10 @@ impl fmt::Display for SceneError {
 impl std::error::Error for SceneError {}
 
 fn error(field: impl Into<String>, message: impl Into<String>) -> SceneError {
-    SceneError { field: field.into(), message: message.into() }
+    SceneError {
+        field: field.into(),
+        message: message.into(),
+    }
 }
 
 /// The box.
@@ -225,7 +228,10 @@ pub struct Experiment {
 
 impl Default for Experiment {
     fn default() -> Self {
-        Experiment { stop_time: 1.0, output_step: 0.01 }
+        Experiment {
+            stop_time: 1.0,
+            output_step: 0.01,
+        }
     }
 }
 
@@ -283,7 +289,10 @@ impl Scene {
     pub fn from_toml(text: &str) -> Result<Scene, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| {
             let field = e.span().map(|_| String::new()).unwrap_or_default();
-            error(field, format!("scene does not parse: {}", e.message().trim()) + &location(text, e.span()))
+            error(
+                field,
+                format!("scene does not parse: {}", e.message().trim()) + &location(text, e.span()),
+            )
         })?;
         scene.validate()?;
         Ok(scene)
@@ -291,9 +300,16 @@ impl Scene {
 
     /// Reads a scene file.
     pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| error("", format!("cannot read scene file {}: {e}", path.display())))?;
-        Scene::from_toml(&text).map_err(|e| SceneError { field: e.field, message: format!("{} ({})", e.message, path.display()) })
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            error(
+                "",
+                format!("cannot read scene file {}: {e}", path.display()),
+            )
+        })?;
+        Scene::from_toml(&text).map_err(|e| SceneError {
+            field: e.field,
+            message: format!("{} ({})", e.message, path.display()),
+        })
     }
 
     /// The numerical settings: scene values over the defaults.
@@ -328,7 +344,11 @@ impl Scene {
 
     /// The box.
     pub fn domain(&self) -> Domain {
-        Domain { min: Vector::from(self.domain.min), max: Vector::from(self.domain.max), periodic: self.domain.periodic }
+        Domain {
+            min: Vector::from(self.domain.min),
+            max: Vector::from(self.domain.max),
+            periodic: self.domain.periodic,
+        }
     }
 
     /// The wall elements.
@@ -355,7 +375,11 @@ impl Scene {
         let mut cloud = PointCloud::default();
         for x in lattice(&domain.min, &domain.max, spacing) {
             if let Some(region) = self.regions.iter().rev().find(|r| r.contains(&x)) {
-                let phase = if region.fluid == 2 { DISPERSED } else { CONTINUOUS };
+                let phase = if region.fluid == 2 {
+                    DISPERSED
+                } else {
+                    CONTINUOUS
+                };
                 cloud.push(x, phase, physics.fluid(phase));
             }
         }
@@ -364,17 +388,29 @@ impl Scene {
 
     /// A fresh run of this scene at t = 0.
     pub fn build(&self) -> Simulation {
-        Simulation::new(self.domain(), self.walls(), self.physics(), self.numerics(), self.seed_points())
+        Simulation::new(
+            self.domain(),
+            self.walls(),
+            self.physics(),
+            self.numerics(),
+            self.seed_points(),
+        )
     }
 
     /// Sets a parameter by its FMI name (e.g. `fluid2.density`, `numerics.particle_spacing`,
     /// `gravity_y`) from its text form, then re-checks the scene.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), SceneError> {
         let real = || -> Result<Real, SceneError> {
-            value.trim().parse::<Real>().map_err(|_| error(name, format!("'{value}' is not a number")))
+            value
+                .trim()
+                .parse::<Real>()
+                .map_err(|_| error(name, format!("'{value}' is not a number")))
         };
         let count = || -> Result<usize, SceneError> {
-            value.trim().parse::<usize>().map_err(|_| error(name, format!("'{value}' is not a non-negative integer")))
+            value
+                .trim()
+                .parse::<usize>()
+                .map_err(|_| error(name, format!("'{value}' is not a non-negative integer")))
         };
         match name {
             "fluid1.density" => self.fluid1.density = real()?,
@@ -396,7 +432,12 @@ impl Scene {
                 self.numerics.viscosity = Some(match value.trim() {
                     "explicit" => crate::settings::ViscosityScheme::Explicit,
                     "implicit" => crate::settings::ViscosityScheme::Implicit,
-                    other => return Err(error(name, format!("'{other}' is neither 'explicit' nor 'implicit'"))),
+                    other => {
+                        return Err(error(
+                            name,
+                            format!("'{other}' is neither 'explicit' nor 'implicit'"),
+                        ))
+                    }
                 })
             }
             "experiment.stop_time" => self.experiment.stop_time = real()?,
@@ -436,7 +477,13 @@ impl Scene {
         finite("domain.max", &self.domain.max)?;
         for a in 0..DIM {
             if self.domain.max[a] <= self.domain.min[a] {
-                return Err(error("domain.max", format!("must exceed domain.min along axis {a}, got {:?} vs {:?}", self.domain.max, self.domain.min)));
+                return Err(error(
+                    "domain.max",
+                    format!(
+                        "must exceed domain.min along axis {a}, got {:?} vs {:?}",
+                        self.domain.max, self.domain.min
+                    ),
+                ));
             }
         }
         positive("fluid1.density", self.fluid1.density)?;
@@ -448,20 +495,35 @@ impl Scene {
         let numerics = self.numerics();
         positive("numerics.particle_spacing", numerics.particle_spacing)?;
         if !(numerics.support_factor >= 1.5 && numerics.support_factor <= 6.0) {
-            return Err(error("numerics.support_factor", format!("must lie in [1.5, 6], got {}", numerics.support_factor)));
+            return Err(error(
+                "numerics.support_factor",
+                format!("must lie in [1.5, 6], got {}", numerics.support_factor),
+            ));
         }
         if !(numerics.ppe_tolerance > 0.0 && numerics.ppe_tolerance < 1.0) {
-            return Err(error("numerics.ppe_tolerance", format!("must lie in (0, 1), got {}", numerics.ppe_tolerance)));
+            return Err(error(
+                "numerics.ppe_tolerance",
+                format!("must lie in (0, 1), got {}", numerics.ppe_tolerance),
+            ));
         }
         if !(numerics.cfl > 0.0 && numerics.cfl <= 1.0) {
-            return Err(error("numerics.cfl", format!("must lie in (0, 1], got {}", numerics.cfl)));
+            return Err(error(
+                "numerics.cfl",
+                format!("must lie in (0, 1], got {}", numerics.cfl),
+            ));
         }
         positive("numerics.viscous_number", numerics.viscous_number)?;
         if !(numerics.max_time_step > 0.0) {
-            return Err(error("numerics.max_time_step", format!("must be positive, got {}", numerics.max_time_step)));
+            return Err(error(
+                "numerics.max_time_step",
+                format!("must be positive, got {}", numerics.max_time_step),
+            ));
         }
         if !(0.0..=1.0).contains(&numerics.shifting) {
-            return Err(error("numerics.shifting", format!("must lie in [0, 1], got {}", numerics.shifting)));
+            return Err(error(
+                "numerics.shifting",
+                format!("must lie in [0, 1], got {}", numerics.shifting),
+            ));
         }
         if numerics.ppe_max_iterations == 0 {
             return Err(error("numerics.ppe_max_iterations", "must be at least 1"));
@@ -469,22 +531,42 @@ impl Scene {
         positive("experiment.stop_time", self.experiment.stop_time)?;
         positive("experiment.output_step", self.experiment.output_step)?;
         let extent = self.domain().extent();
-        let cells = (0..DIM).map(|a| extent[a] / numerics.particle_spacing).product::<Real>();
+        let cells = (0..DIM)
+            .map(|a| extent[a] / numerics.particle_spacing)
+            .product::<Real>();
         if cells > 5e7 {
-            return Err(error("numerics.particle_spacing", format!("{} m gives {cells:.3e} points, more than 5e7", numerics.particle_spacing)));
+            return Err(error(
+                "numerics.particle_spacing",
+                format!(
+                    "{} m gives {cells:.3e} points, more than 5e7",
+                    numerics.particle_spacing
+                ),
+            ));
         }
         if (0..DIM).any(|a| extent[a] < 2.0 * numerics.particle_spacing) {
-            return Err(error("numerics.particle_spacing", format!("{} m does not fit two points across the domain", numerics.particle_spacing)));
+            return Err(error(
+                "numerics.particle_spacing",
+                format!(
+                    "{} m does not fit two points across the domain",
+                    numerics.particle_spacing
+                ),
+            ));
         }
         for (k, w) in self.walls.iter().enumerate() {
             let field = format!("walls[{k}]");
             if w.points.len() < 2 {
-                return Err(error(format!("{field}.points"), format!("needs at least 2 points, got {}", w.points.len())));
+                return Err(error(
+                    format!("{field}.points"),
+                    format!("needs at least 2 points, got {}", w.points.len()),
+                ));
             }
             for (m, p) in w.points.iter().enumerate() {
                 finite(&format!("{field}.points[{m}]"), p)?;
                 if m > 0 && w.points[m - 1] == *p {
-                    return Err(error(format!("{field}.points[{m}]"), format!("repeats the previous point {p:?}")));
+                    return Err(error(
+                        format!("{field}.points[{m}]"),
+                        format!("repeats the previous point {p:?}"),
+                    ));
                 }
             }
             finite(&format!("{field}.velocity"), &w.velocity)?;
@@ -497,11 +579,18 @@ impl Scene {
         for (k, r) in self.regions.iter().enumerate() {
             let field = format!("regions[{k}]");
             if r.fluid != 1 && r.fluid != 2 {
-                return Err(error(format!("{field}.fluid"), format!("must be 1 or 2, got {}", r.fluid)));
+                return Err(error(
+                    format!("{field}.fluid"),
+                    format!("must be 1 or 2, got {}", r.fluid),
+                ));
             }
-            let shapes = r.rectangle.is_some() as u8 + r.circle.is_some() as u8 + r.polygon.is_some() as u8;
+            let shapes =
+                r.rectangle.is_some() as u8 + r.circle.is_some() as u8 + r.polygon.is_some() as u8;
             if shapes != 1 {
-                return Err(error(field, format!("needs exactly one of rectangle, circle, polygon; got {shapes}")));
+                return Err(error(
+                    field,
+                    format!("needs exactly one of rectangle, circle, polygon; got {shapes}"),
+                ));
             }
             if let Some(c) = &r.circle {
                 finite(&format!("{field}.circle.center"), &c.center)?;
@@ -511,12 +600,18 @@ impl Scene {
                 finite(&format!("{field}.rectangle.min"), &rect.min)?;
                 finite(&format!("{field}.rectangle.max"), &rect.max)?;
                 if (0..DIM).any(|a| rect.max[a] <= rect.min[a]) {
-                    return Err(error(format!("{field}.rectangle"), format!("max {:?} must exceed min {:?}", rect.max, rect.min)));
+                    return Err(error(
+                        format!("{field}.rectangle"),
+                        format!("max {:?} must exceed min {:?}", rect.max, rect.min),
+                    ));
                 }
             }
             if let Some(p) = &r.polygon {
                 if p.points.len() < 3 {
-                    return Err(error(format!("{field}.polygon.points"), format!("needs at least 3 points, got {}", p.points.len())));
+                    return Err(error(
+                        format!("{field}.polygon.points"),
+                        format!("needs at least 3 points, got {}", p.points.len()),
+                    ));
                 }
                 for (m, v) in p.points.iter().enumerate() {
                     finite(&format!("{field}.polygon.points[{m}]"), v)?;
@@ -524,7 +619,10 @@ impl Scene {
             }
             let (lo, hi) = r.bounds();
             let outside_periodic_ok = |a: usize| domain.periodic[a];
-            if (0..DIM).any(|a| !outside_periodic_ok(a) && (lo[a] < domain.min[a] - slack || hi[a] > domain.max[a] + slack)) {
+            if (0..DIM).any(|a| {
+                !outside_periodic_ok(a)
+                    && (lo[a] < domain.min[a] - slack || hi[a] > domain.max[a] + slack)
+            }) {
                 return Err(error(
                     field,
                     format!(
@@ -537,8 +635,19 @@ impl Scene {
                 ));
             }
         }
-        if let Some(bad) = self.output.observables.iter().find(|o| !crate::observables::NAMES.contains(&o.as_str())) {
-            return Err(error("output.observables", format!("unknown observable '{bad}'; known: {}", crate::observables::NAMES.join(", "))));
+        if let Some(bad) = self
+            .output
+            .observables
+            .iter()
+            .find(|o| !crate::observables::NAMES.contains(&o.as_str()))
+        {
+            return Err(error(
+                "output.observables",
+                format!(
+                    "unknown observable '{bad}'; known: {}",
+                    crate::observables::NAMES.join(", ")
+                ),
+            ));
         }
         Ok(())
     }
@@ -550,7 +659,12 @@ fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
         Some(span) => {
             let before = &text[..span.start.min(text.len())];
             let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map(|l| l.chars().count()).unwrap_or(0) + 1;
+            let column = before
+                .rsplit('\n')
+                .next()
+                .map(|l| l.chars().count())
+                .unwrap_or(0)
+                + 1;
             format!(" (line {line}, column {column})")
         }
         None => String::new(),

@@ -8,7 +8,6 @@ use crate::interface::InterfaceGeometry;
 use crate::kernel::{weight, weight_derivative};
 use crate::math::{Real, Vector, DIM};
 use crate::neighbours::Neighbours;
-use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
@@ -49,7 +48,6 @@ pub fn lattice_weight_sum(spacing: Real, radius: Real) -> Real {
 /// Shifts the points of `cloud` (after the move). Velocities are carried unchanged.
 #[allow(clippy::too_many_arguments)]
 pub fn shift(
-    operators: &Operators,
     neighbours: &Neighbours,
     cloud: &mut PointCloud,
     boundary: &[BoundaryPoint],
@@ -83,15 +81,21 @@ pub fn shift(
         let mut interface_near = false;
         for &j in neighbours.of(i) {
             let j = j as usize;
-            if j >= n {
-                continue;
-            }
-            let x = domain.separation(&xi, &positions[j]);
+            // Boundary points are mirror images of fluid points: they complete the support.
+            let (xj, pj) = if j < n {
+                (positions[j], phase[j])
+            } else {
+                let b = &boundary[j - n];
+                let s = b.source as usize;
+                let d = (positions[s] - b.foot).dot(&b.normal);
+                (positions[s] - 2.0 * d * b.normal, phase[s])
+            };
+            let x = domain.separation(&xi, &xj);
             let r = x.norm();
             if r > 0.0 {
                 gradient -= weight_derivative(r, radius) * x / r;
             }
-            interface_near |= phase[j] != phase[i];
+            interface_near |= pj != phase[i];
         }
         let mut d = -coefficient * radius * radius * gradient / lattice_weight_sum;
         // No motion along the interface normal or any wall normal: remove the

@@ -154,7 +154,13 @@ pub struct Simulation {
 
 impl Simulation {
     /// A run of `cloud` in `domain` with `walls`, starting at t = 0.
-    pub fn new(domain: Domain, walls: Walls, physics: Physics, numerics: Numerics, cloud: PointCloud) -> Self {
+    pub fn new(
+        domain: Domain,
+        walls: Walls,
+        physics: Physics,
+        numerics: Numerics,
+        cloud: PointCloud,
+    ) -> Self {
         let pool = Arc::new(
             rayon::ThreadPoolBuilder::new()
                 .num_threads(numerics.threads)
@@ -162,7 +168,8 @@ impl Simulation {
                 .build()
                 .expect("thread pool"),
         );
-        let lattice_weight_sum = shifting::lattice_weight_sum(numerics.particle_spacing, numerics.support_radius());
+        let lattice_weight_sum =
+            shifting::lattice_weight_sum(numerics.particle_spacing, numerics.support_radius());
         Simulation {
             domain,
             walls,
@@ -198,13 +205,21 @@ impl Simulation {
 
     /// Advances to exactly `end_time`, sub-stepping with the adaptive Δt.
     /// `on_step` is called after each step and may stop the run by returning false.
-    pub fn advance_to(&mut self, end_time: Real, mut on_step: impl FnMut(&Simulation) -> bool) -> Result<(), SolverError> {
+    pub fn advance_to(
+        &mut self,
+        end_time: Real,
+        mut on_step: impl FnMut(&Simulation) -> bool,
+    ) -> Result<(), SolverError> {
         let tiny = 1e-12 * end_time.abs().max(1.0);
         while end_time - self.time > tiny {
             let remaining = end_time - self.time;
             let natural = self.time_step_limits().0;
             // Split the last stretch in two rather than end with a sliver.
-            let limit = if natural < remaining && remaining < 2.0 * natural { 0.5 * remaining } else { remaining };
+            let limit = if natural < remaining && remaining < 2.0 * natural {
+                0.5 * remaining
+            } else {
+                remaining
+            };
             self.step(limit)?;
             if end_time - self.time <= tiny {
                 self.time = end_time;
@@ -238,13 +253,24 @@ impl Simulation {
 
         // 1. Boundary points, neighbours, operators.
         let w = &mut self.work;
-        self.walls.project(&self.cloud.position, radius, &mut w.boundary);
+        self.walls
+            .project(&self.cloud.position, radius, &mut w.boundary);
         w.all_positions.clear();
         w.all_positions.extend_from_slice(&self.cloud.position);
-        w.all_positions.extend(w.boundary.iter().map(|b| b.position));
-        self.search.search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
-        w.operators.update(&w.all_positions, &w.neighbours, &self.domain, radius);
-        w.interface.update(&w.operators, &w.neighbours, &self.cloud, &w.boundary, &self.domain, spacing);
+        w.all_positions
+            .extend(w.boundary.iter().map(|b| b.position));
+        self.search
+            .search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
+        w.operators
+            .update(&w.all_positions, &w.neighbours, &self.domain, radius);
+        w.interface.update(
+            &w.operators,
+            &w.neighbours,
+            &self.cloud,
+            &w.boundary,
+            &self.domain,
+            spacing,
+        );
 
         // 2. Time step.
         let (natural_dt, mut limit) = time_step::limits(&self.cloud, &self.physics, &self.numerics);
@@ -254,15 +280,21 @@ impl Simulation {
             limit = TimeStepLimits::CommunicationPoint;
         }
         if !(dt > 1e-14 * spacing.max(1e-300)) || !dt.is_finite() {
-            return Err(SolverError::TimeStepTooSmall { time: start_time, dt });
+            return Err(SolverError::TimeStepTooSmall {
+                time: start_time,
+                dt,
+            });
         }
 
         // 3. Predict u* = uⁿ + Δt [(1/ρ)∇·(μ∇u) + g + a].
         w.all_velocity.clear();
         w.all_velocity.extend_from_slice(&self.cloud.velocity);
         let (walls, velocity) = (&self.walls, &self.cloud.velocity);
-        w.all_velocity
-            .extend(w.boundary.iter().map(|b| boundary_velocity(walls, b, &velocity[b.source as usize])));
+        w.all_velocity.extend(
+            w.boundary
+                .iter()
+                .map(|b| boundary_velocity(walls, b, &velocity[b.source as usize])),
+        );
         let mut viscous_iterations = 0;
         w.predicted.resize(n, Vector::zeros());
         match self.numerics.viscosity {
@@ -301,7 +333,10 @@ impl Simulation {
                 );
                 viscous_iterations = report.iterations;
                 if !report.converged {
-                    return Err(SolverError::ViscosityNotConverged { time: start_time, residual: report.relative_residual });
+                    return Err(SolverError::ViscosityNotConverged {
+                        time: start_time,
+                        residual: report.relative_residual,
+                    });
                 }
             }
         }
@@ -311,11 +346,9 @@ impl Simulation {
         w.all_velocity.copy_from_slice(&w.predicted);
         let walls = &self.walls;
         let predicted = &w.predicted;
-        w.all_velocity.extend(
-            w.boundary
-                .iter()
-                .map(|b| boundary_velocity_for_divergence(walls, b, &predicted[b.source as usize], &body, dt)),
-        );
+        w.all_velocity.extend(w.boundary.iter().map(|b| {
+            boundary_velocity_for_divergence(walls, b, &predicted[b.source as usize], &body, dt)
+        }));
         let solve = self.pressure.solve(
             &w.operators,
             &w.neighbours,
@@ -336,7 +369,16 @@ impl Simulation {
         }
 
         // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
-        self.pressure.correct(&w.operators, &w.neighbours, &self.cloud, &w.boundary, dt, self.numerics.pressure_mean, &w.interface.fraction, &mut w.predicted);
+        self.pressure.correct(
+            &w.operators,
+            &w.neighbours,
+            &self.cloud,
+            &w.boundary,
+            dt,
+            self.numerics.pressure_mean,
+            &w.interface.fraction,
+            &mut w.predicted,
+        );
         std::mem::swap(&mut self.cloud.velocity, &mut w.predicted);
         let domain = &self.domain;
         self.cloud
@@ -349,7 +391,6 @@ impl Simulation {
         // 6. Particle shifting, tangential to interfaces and walls.
         if self.numerics.shifting > 0.0 {
             shifting::shift(
-                &w.operators,
                 &w.neighbours,
                 &mut self.cloud,
                 &w.boundary,
@@ -380,18 +421,46 @@ impl Simulation {
 
     fn check(&self, start_time: Real) -> Result<(), SolverError> {
         let c = &self.cloud;
-        if let Some(i) = c.velocity.iter().position(|u| !u.iter().all(|v| v.is_finite())) {
-            return Err(SolverError::NonFinite { time: start_time, quantity: "velocity", point: i });
+        if let Some(i) = c
+            .velocity
+            .iter()
+            .position(|u| !u.iter().all(|v| v.is_finite()))
+        {
+            return Err(SolverError::NonFinite {
+                time: start_time,
+                quantity: "velocity",
+                point: i,
+            });
         }
         if let Some(i) = c.pressure.iter().position(|p| !p.is_finite()) {
-            return Err(SolverError::NonFinite { time: start_time, quantity: "pressure", point: i });
+            return Err(SolverError::NonFinite {
+                time: start_time,
+                quantity: "pressure",
+                point: i,
+            });
         }
-        if let Some(i) = c.position.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
-            return Err(SolverError::NonFinite { time: start_time, quantity: "position", point: i });
+        if let Some(i) = c
+            .position
+            .iter()
+            .position(|x| !x.iter().all(|v| v.is_finite()))
+        {
+            return Err(SolverError::NonFinite {
+                time: start_time,
+                quantity: "position",
+                point: i,
+            });
         }
         let slack = self.numerics.particle_spacing;
-        if let Some(i) = c.position.iter().position(|x| !self.domain.contains(x, slack)) {
-            return Err(SolverError::PointLeftDomain { time: self.time, point: i, position: c.position[i] });
+        if let Some(i) = c
+            .position
+            .iter()
+            .position(|x| !self.domain.contains(x, slack))
+        {
+            return Err(SolverError::PointLeftDomain {
+                time: self.time,
+                point: i,
+                position: c.position[i],
+            });
         }
         Ok(())
     }
@@ -399,7 +468,12 @@ impl Simulation {
 
 /// Keeps each point at least a small gap from the walls it was projected on,
 /// removing any velocity into the wall: a safety net that should rarely act.
-fn keep_off_walls(walls: &Walls, boundary: &[BoundaryPoint], cloud: &mut PointCloud, spacing: Real) {
+fn keep_off_walls(
+    walls: &Walls,
+    boundary: &[BoundaryPoint],
+    cloud: &mut PointCloud,
+    spacing: Real,
+) {
     let gap = 0.1 * spacing;
     for b in boundary {
         let s = b.source as usize;

@@ -22,9 +22,17 @@ pub enum TimeStepLimits {
 }
 
 /// The largest stable Δt, s, and the limit that sets it.
-pub fn limits(cloud: &PointCloud, physics: &Physics, numerics: &Numerics) -> (Real, TimeStepLimits) {
+pub fn limits(
+    cloud: &PointCloud,
+    physics: &Physics,
+    numerics: &Numerics,
+) -> (Real, TimeStepLimits) {
     let spacing = numerics.particle_spacing;
-    let max_speed = cloud.velocity.par_iter().map(|u| u.norm()).reduce(|| 0.0, Real::max);
+    let max_speed = cloud
+        .velocity
+        .par_iter()
+        .map(|u| u.norm())
+        .reduce(|| 0.0, Real::max);
     let mut best = (Real::INFINITY, TimeStepLimits::Maximum);
     let mut consider = |dt: Real, which| {
         if dt < best.0 {
@@ -45,7 +53,10 @@ pub fn limits(cloud: &PointCloud, physics: &Physics, numerics: &Numerics) -> (Re
             .map(|f| f.viscosity / f.density)
             .fold(0.0, Real::max);
         if kinematic > 0.0 {
-            consider(numerics.viscous_number * spacing * spacing / kinematic, TimeStepLimits::Viscous);
+            consider(
+                numerics.viscous_number * spacing * spacing / kinematic,
+                TimeStepLimits::Viscous,
+            );
         }
     }
     consider(numerics.max_time_step, TimeStepLimits::Maximum);

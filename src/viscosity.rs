@@ -72,13 +72,32 @@ impl ImplicitViscosity {
         out: &mut [Vector],
     ) -> SolveReport {
         let n = cloud.len();
-        let mut total = SolveReport { iterations: 0, relative_residual: 0.0, converged: true };
+        let mut total = SolveReport {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+        };
         for axis in 0..DIM {
-            self.assemble(operators, neighbours, cloud, walls, boundary, mean, fraction, body, dt, axis);
+            self.assemble(
+                operators, neighbours, cloud, walls, boundary, mean, fraction, body, dt, axis,
+            );
             self.component.clear();
-            self.component.extend(cloud.velocity.iter().map(|u| u[axis]));
-            let scale = cloud.velocity.iter().map(|u| u.norm()).fold(0.0, Real::max).max(1e-30);
-            let report = self.solver.solve(&self.matrix, &self.rhs, &mut self.component, tolerance, scale, max_iterations);
+            self.component
+                .extend(cloud.velocity.iter().map(|u| u[axis]));
+            let scale = cloud
+                .velocity
+                .iter()
+                .map(|u| u.norm())
+                .fold(0.0, Real::max)
+                .max(1e-30);
+            let report = self.solver.solve(
+                &self.matrix,
+                &self.rhs,
+                &mut self.component,
+                tolerance,
+                scale,
+                max_iterations,
+            );
             total.iterations += report.iterations;
             total.relative_residual = total.relative_residual.max(report.relative_residual);
             total.converged &= report.converged;
@@ -133,7 +152,9 @@ impl ImplicitViscosity {
                 cols[0] = i as u32;
                 for (k, &j) in neighbours.of(i).iter().enumerate() {
                     let j = j as usize;
-                    let c = factor * operators.laplacian_weight[start + k] * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[start + k]);
+                    let c = factor
+                        * operators.laplacian_weight[start + k]
+                        * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[start + k]);
                     d += c;
                     if j < n {
                         cols[k + 1] = j as u32;
@@ -142,22 +163,19 @@ impl ImplicitViscosity {
                         let bp = &boundary[j - n];
                         let s = bp.source as usize;
                         let seg = &walls.segments[bp.segment as usize];
-                        match seg.condition {
-                            WallCondition::NoSlip => {
-                                cols[k + 1] = i as u32;
-                                vals[k + 1] = 0.0;
-                                b += c * seg.velocity[axis];
-                            }
+                        // u_b = R u_s + r: its same-axis factor R_aa is implicit on the
+                        // source's column, the rest (other axes, wall velocity) lagged to uⁿ.
+                        let same_axis = match seg.condition {
+                            WallCondition::NoSlip => -1.0,
                             WallCondition::FreeSlip => {
-                                // u_b = u_s − ((u_s − u_w)·n) n: the same-axis part implicit, the rest lagged.
-                                let na = bp.normal[axis];
-                                cols[k + 1] = s as u32;
-                                vals[k + 1] = -c * (1.0 - na * na);
-                                let lagged = boundary_velocity(walls, bp, &cloud.velocity[s])[axis]
-                                    - (1.0 - na * na) * cloud.velocity[s][axis];
-                                b += c * lagged;
+                                1.0 - 2.0 * bp.normal[axis] * bp.normal[axis]
                             }
-                        }
+                        };
+                        cols[k + 1] = s as u32;
+                        vals[k + 1] = -c * same_axis;
+                        let lagged = boundary_velocity(walls, bp, &cloud.velocity[s])[axis]
+                            - same_axis * cloud.velocity[s][axis];
+                        b += c * lagged;
                     }
                 }
                 vals[0] = d;

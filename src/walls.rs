@@ -1,6 +1,14 @@
-//! Walls as surface meshes (polylines in 2D) and the boundary points
-//! projected onto them each step (paper section 2: "solid points are
-//! determined by projecting fluid points that are adjacent to the solid").
+//! Walls as surface meshes (polylines in 2D) and the boundary points made
+//! from them each step (paper section 2: "solid points are determined by
+//! projecting fluid points that are adjacent to the solid").
+//!
+//! Each fluid point within the support radius of a wall element is projected
+//! onto it; its boundary point is placed at the mirror image of the fluid
+//! point through that foot, x_b = 2 x_foot − x_s, so that a point near the
+//! wall sees a full support and the wall conditions are imposed
+//! symmetrically. Boundary points on the wall itself (the first reading) made
+//! the approximate projection unstable next to walls (measured; see
+//! docs/method.md).
 
 use crate::math::{Real, Vector};
 
@@ -44,11 +52,14 @@ pub struct Polyline {
     pub velocity: Vector,
 }
 
-/// A point on a wall, the projection of a fluid point within the support radius.
+/// A boundary point: the mirror image, through a wall element, of a fluid
+/// point within the support radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoundaryPoint {
-    /// Position on the wall, m.
+    /// Position (mirror image of the source through the wall), m.
     pub position: Vector,
+    /// Foot of the projection on the wall, m.
+    pub foot: Vector,
     /// Unit wall normal into the fluid (the element's normal).
     pub normal: Vector,
     /// The fluid point it was projected from.
@@ -120,8 +131,10 @@ impl Walls {
                 if !(0.0..=1.0).contains(&along) {
                     continue;
                 }
+                let foot = seg.start + along * t;
                 out.push(BoundaryPoint {
-                    position: seg.start + along * t,
+                    position: 2.0 * foot - x,
+                    foot,
                     normal: seg.normal,
                     source: i as u32,
                     distance: d,

@@ -37,7 +37,13 @@ ppe_tolerance = 1e-10
     let mut max_speed: f64 = 0.0;
     for _ in 0..1000 {
         sim.step(f64::INFINITY).unwrap_or_else(|e| panic!("{e}"));
-        max_speed = max_speed.max(sim.cloud.velocity.iter().map(|u| u.norm()).fold(0.0, f64::max));
+        max_speed = max_speed.max(
+            sim.cloud
+                .velocity
+                .iter()
+                .map(|u| u.norm())
+                .fold(0.0, f64::max),
+        );
     }
     // Hydrostatic profile up to the free level: p(y) = ρ₁ g (H − y) above, + ρ₂ g (y_I − y) below.
     let exact = |y: f64| {
@@ -48,12 +54,21 @@ ppe_tolerance = 1e-10
         }
     };
     let n = sim.cloud.len();
-    let level: f64 = (0..n).map(|i| sim.cloud.pressure[i] - exact(sim.cloud.position[i][1])).sum::<f64>() / n as f64;
+    let level: f64 = (0..n)
+        .map(|i| sim.cloud.pressure[i] - exact(sim.cloud.position[i][1]))
+        .sum::<f64>()
+        / n as f64;
     let scale = exact(0.0);
     let worst = (0..n)
         .map(|i| (sim.cloud.pressure[i] - level - exact(sim.cloud.position[i][1])).abs() / scale)
         .fold(0.0, f64::max);
-    let moved = sim.cloud.position.iter().zip(&start).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let moved = sim
+        .cloud
+        .position
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
     let reference_speed = (g * height).sqrt();
     println!(
         "steps {} t = {:.3} s: pressure error {worst:.3e} of ρgH, max speed {:.3e}·√(gH), max displacement {moved:.3e} m, PPE iterations {}",
@@ -62,7 +77,13 @@ ppe_tolerance = 1e-10
         max_speed / reference_speed,
         sim.last_step.ppe_iterations
     );
-    assert!(worst < 0.01, "pressure deviates {worst} of the hydrostatic scale");
-    assert!(max_speed < 1e-6 * reference_speed, "spurious speed {max_speed}");
+    assert!(
+        worst < 0.01,
+        "pressure deviates {worst} of the hydrostatic scale"
+    );
+    assert!(
+        max_speed < 1e-6 * reference_speed,
+        "spurious speed {max_speed}"
+    );
     assert!(moved < 1e-6 * height, "points moved {moved} m");
 }

@@ -1,1 +1,173 @@
-fn main(){}
+//! Command-line tool: run a scene and write its observables over time.
+//!
+//! ```text
+//! mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
+//! ```
+
+use mpldd::observables::{Observables, NAMES};
+use mpldd::scene::Scene;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str =
+    "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]";
+
+struct RunArgs {
+    scene: PathBuf,
+    until: Option<f64>,
+    sets: Vec<(String, String)>,
+    csv: Option<PathBuf>,
+    quiet: bool,
+}
+
+fn parse(args: &[String]) -> Result<RunArgs, String> {
+    let mut it = args.iter();
+    match it.next().map(String::as_str) {
+        Some("run") => {}
+        Some(other) => return Err(format!("unknown command '{other}'\n{USAGE}")),
+        None => return Err(USAGE.to_string()),
+    }
+    let mut run = RunArgs {
+        scene: PathBuf::new(),
+        until: None,
+        sets: Vec::new(),
+        csv: None,
+        quiet: false,
+    };
+    let mut scene = None;
+    while let Some(arg) = it.next() {
+        let mut value = |flag: &str| {
+            it.next()
+                .cloned()
+                .ok_or_else(|| format!("{flag} needs a value\n{USAGE}"))
+        };
+        match arg.as_str() {
+            "--until" => {
+                let v = value("--until")?;
+                run.until = Some(
+                    v.parse()
+                        .map_err(|_| format!("--until: '{v}' is not a number"))?,
+                );
+            }
+            "--set" => {
+                let v = value("--set")?;
+                let (name, val) = v
+                    .split_once('=')
+                    .ok_or_else(|| format!("--set: '{v}' is not name=value"))?;
+                run.sets
+                    .push((name.trim().to_string(), val.trim().to_string()));
+            }
+            "--csv" => run.csv = Some(PathBuf::from(value("--csv")?)),
+            "--quiet" => run.quiet = true,
+            other if other.starts_with("--") => {
+                return Err(format!("unknown option '{other}'\n{USAGE}"))
+            }
+            other => {
+                if scene.replace(PathBuf::from(other)).is_some() {
+                    return Err(format!("more than one scene file given\n{USAGE}"));
+                }
+            }
+        }
+    }
+    run.scene = scene.ok_or_else(|| format!("no scene file given\n{USAGE}"))?;
+    Ok(run)
+}
+
+fn run(args: RunArgs) -> Result<(), String> {
+    let mut scene = Scene::from_file(&args.scene).map_err(|e| e.to_string())?;
+    for (name, value) in &args.sets {
+        scene.set(name, value).map_err(|e| e.to_string())?;
+    }
+    let stop = args.until.unwrap_or(scene.experiment.stop_time);
+    if !(stop > 0.0 && stop.is_finite()) {
+        return Err(format!("--until: {stop} must be a positive time"));
+    }
+    let columns: Vec<&str> = if scene.output.observables.is_empty() {
+        NAMES.to_vec()
+    } else {
+        scene
+            .output
+            .observables
+            .iter()
+            .map(String::as_str)
+            .collect()
+    };
+    let mut out: Box<dyn Write> = match &args.csv {
+        Some(path) => {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            }
+            Box::new(std::io::BufWriter::new(
+                std::fs::File::create(path)
+                    .map_err(|e| format!("cannot write {}: {e}", path.display()))?,
+            ))
+        }
+        None => Box::new(std::io::stdout()),
+    };
+    let write_row = |out: &mut Box<dyn Write>, o: &Observables| -> Result<(), String> {
+        let mut line = format!("{:.9e}", o.time);
+        for c in &columns {
+            line.push_str(&format!(",{:.9e}", o.get(c).unwrap_or(f64::NAN)));
+        }
+        writeln!(out, "{line}").map_err(|e| e.to_string())
+    };
+    writeln!(out, "time,{}", columns.join(",")).map_err(|e| e.to_string())?;
+    let mut sim = scene.build();
+    if !args.quiet {
+        eprintln!(
+            "{}: {} points, δr = {} m, until t = {stop} s",
+            scene.name,
+            sim.cloud.len(),
+            sim.numerics.particle_spacing
+        );
+    }
+    write_row(&mut out, &Observables::measure(&sim))?;
+    let started = Instant::now();
+    let mut last_report = Instant::now();
+    let step = scene.experiment.output_step;
+    let mut k = 1u64;
+    loop {
+        let target = (k as f64 * step).min(stop);
+        let quiet = args.quiet;
+        sim.advance_to(target, |s| {
+            if !quiet && last_report.elapsed().as_secs_f64() > 1.0 {
+                let rate = s.steps as f64 * s.cloud.len() as f64 / started.elapsed().as_secs_f64();
+                eprint!("\rt = {:.4} / {stop} s  steps {}  Δt {:.2e} s  PPE it {}  {:.2e} point-steps/s   ", s.time, s.steps, s.last_step.dt, s.last_step.ppe_iterations, rate);
+                last_report = Instant::now();
+            }
+            true
+        })
+        .map_err(|e| format!("\nstopped: {e}"))?;
+        write_row(&mut out, &Observables::measure(&sim))?;
+        if target >= stop {
+            break;
+        }
+        k += 1;
+    }
+    out.flush().map_err(|e| e.to_string())?;
+    if !args.quiet {
+        let wall = started.elapsed().as_secs_f64();
+        eprintln!(
+            "\rdone: t = {} s, {} steps, {:.2} s wall, {:.3e} point-steps/s                    ",
+            sim.time,
+            sim.steps,
+            wall,
+            sim.steps as f64 * sim.cloud.len() as f64 / wall.max(1e-9)
+        );
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match parse(&args).and_then(run) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("mpldd: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

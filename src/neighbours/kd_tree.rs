@@ -1,5 +1,5 @@
 //! TEMPORARY during development: replaced by the real search.
-use super::{NeighbourSearch, Neighbours, BruteForce};
+use super::{BruteForce, NeighbourSearch, Neighbours};
 use crate::domain::Domain;
 use crate::math::{Real, Vector};
 #[derive(Default)]

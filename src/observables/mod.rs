@@ -69,12 +69,28 @@ impl Observables {
         let mut o = point_statistics(cloud, volume, spacing);
         let inside: Vec<bool> = cloud.phase.iter().map(|&p| p == DISPERSED).collect();
         let radius = 4.0 * spacing;
-        let c2 = contour::phase_contour(&cloud.position, &inside, &simulation.domain, spacing, radius);
+        let c2 = contour::phase_contour(
+            &cloud.position,
+            &inside,
+            &simulation.domain,
+            spacing,
+            radius,
+        );
         let outside: Vec<bool> = inside.iter().map(|&b| !b).collect();
-        let c1 = contour::phase_contour(&cloud.position, &outside, &simulation.domain, spacing, radius);
+        let c1 = contour::phase_contour(
+            &cloud.position,
+            &outside,
+            &simulation.domain,
+            spacing,
+            radius,
+        );
         o.area = c2.area;
         o.continuous_area = c1.area;
-        o.circularity = if c2.perimeter > 0.0 { 2.0 * (std::f64::consts::PI * c2.area).sqrt() / c2.perimeter } else { 0.0 };
+        o.circularity = if c2.perimeter > 0.0 {
+            2.0 * (std::f64::consts::PI * c2.area).sqrt() / c2.perimeter
+        } else {
+            0.0
+        };
         o.time = simulation.time;
         o.steps = simulation.steps;
         o.points = cloud.len();

@@ -1,0 +1,67 @@
+//! A blob of heavier fluid falls through a lighter one without surface
+//! tension, hits the floor and spreads: each phase keeps its area (from the
+//! contour of its phase indicator) within 1 %, nothing becomes NaN, no point
+//! leaves the box.
+
+mod common;
+
+use mpldd::observables::Observables;
+
+#[test]
+fn falling_blob_keeps_its_area() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cases/falling_blob.toml"
+    ))
+    .unwrap();
+    let mut scene = common::scene(&text);
+    scene.set("numerics.particle_spacing", "0.025").unwrap();
+    let mut sim = scene.build();
+    let start = Observables::measure(&sim);
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut lowest = start.centroid[1];
+    let mut t = 0.0;
+    while t < 2.5 - 1e-9 {
+        t += 0.1;
+        sim.advance_to(t, |_| true)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let o = Observables::measure(&sim);
+        worst.0 = worst.0.max((o.area / start.area - 1.0).abs());
+        worst.1 = worst
+            .1
+            .max((o.continuous_area / start.continuous_area - 1.0).abs());
+        lowest = lowest.min(o.centroid[1]);
+        assert!(
+            sim.cloud
+                .position
+                .iter()
+                .all(|x| sim.domain.contains(x, 0.0)),
+            "a point left the box at t = {t}"
+        );
+    }
+    let end = Observables::measure(&sim);
+    println!(
+        "{} points, {} steps to t = {:.2} s: centroid {:.3} → {:.3} m, width {:.3} → {:.3} m, area change fluid 2 {:.2e}, fluid 1 {:.2e}",
+        sim.cloud.len(),
+        sim.steps,
+        sim.time,
+        start.centroid[1],
+        end.centroid[1],
+        start.width,
+        end.width,
+        worst.0,
+        worst.1
+    );
+    // It fell and spread, so the test is not of a fluid at rest.
+    assert!(
+        lowest < start.centroid[1] - 0.3,
+        "centroid only fell to {lowest}"
+    );
+    assert!(
+        end.width > 1.3 * start.width,
+        "width {} from {}",
+        end.width,
+        start.width
+    );
+    assert!(worst.0 < 0.01 && worst.1 < 0.01, "area changes {worst:?}");
+}
