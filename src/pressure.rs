@@ -10,7 +10,7 @@
 //! A boundary neighbour b carries p_b = p_s + q_b (the Neumann condition of
 //! the projection, see [`crate::boundary`]), so its coefficient lands on its source point's column
 //! and q_b moves to the right-hand side. Closed and periodic boxes leave the
-//! level of p free: one point is pinned to its previous pressure.
+//! level of p free: a weak pull of every row towards the previous pressure fixes it.
 //!
 //! The correction uses the same pair coefficient:
 //! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i). With the sharp pair
@@ -27,8 +27,10 @@ use crate::settings::{InterfaceMean, Numerics};
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
 
-/// Index of the point whose pressure is held at its previous value.
-pub const PINNED_POINT: usize = 0;
+/// Weight of the pull towards the previous pressure that fixes the pressure
+/// level, relative to the mean diagonal of the pressure matrix.
+pub const LEVEL_PULL: Real = 1e-8;
+
 
 /// Assembles and solves the pressure equation; keeps its storage between steps.
 #[derive(Default)]
@@ -103,13 +105,8 @@ impl PressureSolver {
         self.solution.extend_from_slice(&cloud.pressure);
         // Scale for an all-zero right-hand side: the pressure differences present.
         let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
-        let q_max = self
-            .boundary_offset
-            .iter()
-            .map(|q| q.abs())
-            .fold(0.0, Real::max);
-        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
-            * (p_max + q_max).max(1e-30);
+        let q_max = self.boundary_offset.iter().map(|q| q.abs()).fold(0.0, Real::max);
+        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real * (p_max + q_max).max(1e-30);
         let report = self.solver.solve(
             &self.matrix,
             &self.rhs,
@@ -118,8 +115,32 @@ impl PressureSolver {
             scale,
             numerics.ppe_max_iterations,
         );
+        let mut report = report;
+        // Starting from p = 0 (rest), the pull towards the previous pressure is
+        // felt at the level ε·p: solve once more, pulling towards the first solution.
+        if report.converged && cloud.pressure.iter().all(|&p| p == 0.0) {
+            let mean_diagonal = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
+            let pull = LEVEL_PULL * mean_diagonal / (1.0 + LEVEL_PULL);
+            for i in 0..n {
+                self.rhs[i] += pull * self.solution[i];
+            }
+            let second = self.solver.solve(
+                &self.matrix,
+                &self.rhs,
+                &mut self.solution,
+                numerics.ppe_tolerance,
+                scale,
+                numerics.ppe_max_iterations,
+            );
+            report = SolveReport { iterations: report.iterations + second.iterations, ..second };
+        }
         if report.converged {
-            cloud.pressure.copy_from_slice(&self.solution);
+            // The pull holds the level only weakly against the discrete
+            // system's incompatibility: keep the mean pressure where it was.
+            let previous_mean = cloud.pressure.iter().sum::<Real>() / n as Real;
+            let mean = self.solution.iter().sum::<Real>() / n as Real;
+            let shift = if cloud.pressure.iter().all(|&p| p == 0.0) { 0.0 } else { mean - previous_mean };
+            cloud.pressure.iter_mut().zip(&self.solution).for_each(|(p, s)| *p = s - shift);
         }
         report
     }
@@ -199,21 +220,20 @@ impl PressureSolver {
                 *diag = true_diag;
                 *rhs = b;
             });
-        // Pin the pressure level: one point keeps its previous pressure.
-        let k = PINNED_POINT;
-        let (a, e) = (m.offsets[k] as usize, m.offsets[k + 1] as usize);
-        let pin = if m.diagonal[k] != 0.0 {
-            m.diagonal[k].abs()
-        } else {
-            1.0
-        };
-        for idx in a..e {
-            m.values[idx] = 0.0;
+        // Fix the pressure level, which closed and periodic boxes leave free,
+        // by a weak pull of every row towards the previous pressure:
+        // (A + εD̄) p = b + εD̄ pⁿ with ε = LEVEL_PULL. Every point keeps its own
+        // mass balance, and the small incompatibility of the discrete system
+        // is spread over all rows. Pinning one point instead drops that
+        // point's mass balance; its neighbourhood then compresses without
+        // bound (measured in the Taylor–Green vortex).
+        let mean_diagonal = m.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n.max(1) as Real;
+        let pull = LEVEL_PULL * mean_diagonal;
+        for i in 0..n {
+            m.values[m.offsets[i] as usize] += pull;
+            m.diagonal[i] += pull;
+            self.rhs[i] += pull * cloud.pressure[i];
         }
-        m.columns[a] = k as u32;
-        m.values[a] = pin;
-        m.diagonal[k] = pin;
-        self.rhs[k] = pin * cloud.pressure[k];
     }
 
     /// u ← u − Δt ∇p/ρ for every fluid point, with the pair coefficient of the solve.

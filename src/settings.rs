@@ -92,7 +92,7 @@ impl Default for Numerics {
             viscosity: ViscosityScheme::Explicit,
             pressure_mean: InterfaceMean::Sharp,
             viscosity_mean: InterfaceMean::Sharp,
-            shifting: 0.01,
+            shifting: 0.05,
             threads: 0,
             neighbour_search: NeighbourAlgorithm::CellList,
         }

@@ -62,16 +62,20 @@ ppe_tolerance = 1e-10
     let worst = (0..n)
         .map(|i| (sim.cloud.pressure[i] - level - exact(sim.cloud.position[i][1])).abs() / scale)
         .fold(0.0, f64::max);
+    // The interface: how far the points next to it moved across it (along y).
+    // (Particle shifting may rearrange points along it and elsewhere.)
     let moved = sim
         .cloud
         .position
         .iter()
         .zip(&start)
-        .map(|(a, b)| (a - b).norm())
+        .filter(|(_, b)| (b[1] - interface).abs() < 0.1)
+        .map(|(a, b)| (a[1] - b[1]).abs())
         .fold(0.0, f64::max);
+    let phase_crossed = (0..n).any(|i| (sim.cloud.position[i][1] < interface) != (start[i][1] < interface));
     let reference_speed = (g * height).sqrt();
     println!(
-        "steps {} t = {:.3} s: pressure error {worst:.3e} of ρgH, max speed {:.3e}·√(gH), max displacement {moved:.3e} m, PPE iterations {}",
+        "steps {} t = {:.3} s: pressure error {worst:.3e} of ρgH, max speed {:.3e}·√(gH), interface points moved {moved:.3e} m across it, PPE iterations {}",
         sim.steps,
         sim.time,
         max_speed / reference_speed,
@@ -85,5 +89,6 @@ ppe_tolerance = 1e-10
         max_speed < 1e-6 * reference_speed,
         "spurious speed {max_speed}"
     );
-    assert!(moved < 1e-6 * height, "points moved {moved} m");
+    assert!(moved < 1e-6 * height, "interface points moved {moved} m");
+    assert!(!phase_crossed, "a point crossed the interface");
 }
