@@ -148,15 +148,9 @@ impl InterfaceGeometry {
                     covariance += d * d.transpose();
                 }
                 let eigen = covariance.symmetric_eigen();
-                let (mut smallest, mut second) = (0, 1);
-                if eigen.eigenvalues[1] < eigen.eigenvalues[0] {
-                    std::mem::swap(&mut smallest, &mut second);
-                }
-                for k in 2..DIM {
-                    if eigen.eigenvalues[k] < eigen.eigenvalues[smallest] {
-                        smallest = k;
-                    }
-                }
+                let smallest = (0..DIM)
+                    .min_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]))
+                    .unwrap_or(0);
                 // Only trust a fit whose points spread along the interface.
                 let spread = eigen.eigenvalues.iter().cloned().fold(0.0, Real::max);
                 if spread <= 4.0 * eigen.eigenvalues[smallest] {

@@ -49,6 +49,187 @@ pub struct SolveReport {
     pub converged: bool,
 }
 
+/// Which preconditioner BiCGSTAB uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PreconditionerKind {
+    /// Diagonal scaling.
+    Jacobi,
+    /// Incomplete LU without fill on contiguous blocks of rows (block Jacobi
+    /// with ILU(0) blocks), one block per share of work, applied in parallel.
+    #[default]
+    BlockIlu,
+}
+
+/// A preconditioner M ≈ A, applied as z = M⁻¹ r.
+#[derive(Clone, Debug, Default)]
+pub struct Preconditioner {
+    /// Which kind.
+    pub kind: PreconditionerKind,
+    inverse_diagonal: Vec<Real>,
+    blocks: Vec<IluBlock>,
+}
+
+/// ILU(0) factors of the diagonal block of rows [start, end).
+#[derive(Clone, Debug, Default)]
+struct IluBlock {
+    start: usize,
+    end: usize,
+    /// CSR of the block (local column indices, sorted), L below and U on/above the diagonal.
+    offsets: Vec<u32>,
+    columns: Vec<u32>,
+    values: Vec<Real>,
+    diagonal_at: Vec<u32>,
+}
+
+impl IluBlock {
+    fn factor(a: &CsrMatrix, start: usize, end: usize) -> IluBlock {
+        let mut block = IluBlock {
+            start,
+            end,
+            ..Default::default()
+        };
+        block.offsets.push(0);
+        let mut row: Vec<(u32, Real)> = Vec::new();
+        for i in start..end {
+            row.clear();
+            for k in a.offsets[i] as usize..a.offsets[i + 1] as usize {
+                let c = a.columns[k] as usize;
+                if c >= start && c < end {
+                    row.push(((c - start) as u32, a.values[k]));
+                }
+            }
+            row.push(((i - start) as u32, 0.0));
+            row.sort_unstable_by_key(|e| e.0);
+            let mut merged: Vec<(u32, Real)> = Vec::with_capacity(row.len());
+            for &(c, v) in &row {
+                match merged.last_mut() {
+                    Some(last) if last.0 == c => last.1 += v,
+                    _ => merged.push((c, v)),
+                }
+            }
+            let local = (i - start) as u32;
+            let at = block.columns.len() + merged.iter().position(|e| e.0 == local).unwrap();
+            block.diagonal_at.push(at as u32);
+            for (c, v) in merged {
+                block.columns.push(c);
+                block.values.push(v);
+            }
+            block.offsets.push(block.columns.len() as u32);
+        }
+        // IKJ ILU(0) on the block's pattern.
+        let n = end - start;
+        let mut position = vec![u32::MAX; n];
+        for i in 0..n {
+            let (a0, a1) = (block.offsets[i] as usize, block.offsets[i + 1] as usize);
+            for k in a0..a1 {
+                position[block.columns[k] as usize] = k as u32;
+            }
+            for k in a0..a1 {
+                let c = block.columns[k] as usize;
+                if c >= i {
+                    break;
+                }
+                let pivot = block.values[block.diagonal_at[c] as usize];
+                if pivot == 0.0 {
+                    continue;
+                }
+                let factor = block.values[k] / pivot;
+                block.values[k] = factor;
+                for m in block.diagonal_at[c] as usize + 1..block.offsets[c + 1] as usize {
+                    let p = position[block.columns[m] as usize];
+                    if p != u32::MAX {
+                        block.values[p as usize] -= factor * block.values[m];
+                    }
+                }
+            }
+            let d = block.diagonal_at[i] as usize;
+            if block.values[d].abs() < 1e-300 {
+                block.values[d] = 1.0;
+            }
+            for k in a0..a1 {
+                position[block.columns[k] as usize] = u32::MAX;
+            }
+        }
+        block
+    }
+
+    /// z = (LU)⁻¹ r on this block.
+    fn solve(&self, r: &[Real], z: &mut [Real]) {
+        let n = self.end - self.start;
+        for i in 0..n {
+            let mut s = r[i];
+            for k in self.offsets[i] as usize..self.diagonal_at[i] as usize {
+                s -= self.values[k] * z[self.columns[k] as usize];
+            }
+            z[i] = s;
+        }
+        for i in (0..n).rev() {
+            let d = self.diagonal_at[i] as usize;
+            let mut s = z[i];
+            for k in d + 1..self.offsets[i + 1] as usize {
+                s -= self.values[k] * z[self.columns[k] as usize];
+            }
+            z[i] = s / self.values[d];
+        }
+    }
+}
+
+impl Preconditioner {
+    /// Prepares the preconditioner for the matrix `a`.
+    pub fn factor(&mut self, a: &CsrMatrix) {
+        let n = a.rows();
+        self.inverse_diagonal.clear();
+        self.blocks.clear();
+        match self.kind {
+            PreconditionerKind::Jacobi => {
+                self.inverse_diagonal.extend(a.diagonal.iter().map(|&d| {
+                    if d != 0.0 {
+                        1.0 / d
+                    } else {
+                        1.0
+                    }
+                }));
+            }
+            PreconditionerKind::BlockIlu => {
+                let count = (4 * rayon::current_num_threads()).clamp(1, n.max(1));
+                let bounds: Vec<(usize, usize)> = (0..count)
+                    .map(|b| (b * n / count, (b + 1) * n / count))
+                    .collect();
+                self.blocks = bounds
+                    .into_par_iter()
+                    .map(|(s, e)| IluBlock::factor(a, s, e))
+                    .collect();
+            }
+        }
+    }
+
+    /// z = M⁻¹ r.
+    pub fn apply(&self, r: &[Real], z: &mut [Real]) {
+        match self.kind {
+            PreconditionerKind::Jacobi => {
+                z.par_iter_mut()
+                    .zip(r.par_iter())
+                    .zip(self.inverse_diagonal.par_iter())
+                    .for_each(|((z, r), d)| *z = r * d);
+            }
+            PreconditionerKind::BlockIlu => {
+                let mut rest = &mut z[..];
+                let mut parts = Vec::with_capacity(self.blocks.len());
+                for b in &self.blocks {
+                    let (head, tail) = rest.split_at_mut(b.end - b.start);
+                    parts.push(head);
+                    rest = tail;
+                }
+                parts
+                    .into_par_iter()
+                    .zip(self.blocks.par_iter())
+                    .for_each(|(z, b)| b.solve(&r[b.start..b.end], z));
+            }
+        }
+    }
+}
+
 /// Work vectors of BiCGSTAB, kept between solves to avoid reallocation.
 #[derive(Clone, Debug, Default)]
 pub struct BiCgStab {
@@ -60,7 +241,8 @@ pub struct BiCgStab {
     t: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
-    inverse_diagonal: Vec<Real>,
+    /// The preconditioner, refactored for each solve.
+    pub preconditioner: Preconditioner,
 }
 
 fn dot(a: &[Real], b: &[Real]) -> Real {
@@ -97,12 +279,7 @@ impl BiCgStab {
             v.clear();
             v.resize(n, 0.0);
         }
-        self.inverse_diagonal.clear();
-        self.inverse_diagonal.extend(
-            a.diagonal
-                .iter()
-                .map(|&d| if d != 0.0 { 1.0 / d } else { 1.0 }),
-        );
+        self.preconditioner.factor(a);
 
         let b_norm = dot(b, b).sqrt();
         let reference = if b_norm > 0.0 {
@@ -153,11 +330,7 @@ impl BiCgStab {
                 .zip(self.r.par_iter())
                 .zip(self.v.par_iter())
                 .for_each(|((p, r), v)| *p = r + beta * (*p - omega * v));
-            self.y
-                .par_iter_mut()
-                .zip(self.p.par_iter())
-                .zip(self.inverse_diagonal.par_iter())
-                .for_each(|((y, p), d)| *y = p * d);
+            self.preconditioner.apply(&self.p, &mut self.y);
             a.multiply(&self.y, &mut self.v);
             let r0v = dot(&self.r0, &self.v);
             if r0v == 0.0 || !r0v.is_finite() {
@@ -184,11 +357,7 @@ impl BiCgStab {
                     converged: true,
                 };
             }
-            self.z
-                .par_iter_mut()
-                .zip(self.s.par_iter())
-                .zip(self.inverse_diagonal.par_iter())
-                .for_each(|((z, s), d)| *z = s * d);
+            self.preconditioner.apply(&self.s, &mut self.z);
             a.multiply(&self.z, &mut self.t);
             let tt = dot(&self.t, &self.t);
             omega = if tt > 0.0 {
@@ -271,6 +440,17 @@ mod tests {
         let mut x = vec![0.0; n];
         let report = BiCgStab::default().solve(&a, &b, &mut x, 1e-10, 1.0, 1000);
         assert!(report.converged, "{report:?}");
+        let mut jacobi = BiCgStab::default();
+        jacobi.preconditioner.kind = PreconditionerKind::Jacobi;
+        let mut xj = vec![0.0; n];
+        let rj = jacobi.solve(&a, &b, &mut xj, 1e-10, 1.0, 1000);
+        assert!(rj.converged, "{rj:?}");
+        assert!(
+            report.iterations < rj.iterations,
+            "ILU {} vs Jacobi {} iterations",
+            report.iterations,
+            rj.iterations
+        );
         let err = x
             .iter()
             .zip(&exact)

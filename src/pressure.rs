@@ -31,7 +31,6 @@ use rayon::prelude::*;
 /// level, relative to the mean diagonal of the pressure matrix.
 pub const LEVEL_PULL: Real = 1e-8;
 
-
 /// Assembles and solves the pressure equation; keeps its storage between steps.
 #[derive(Default)]
 pub struct PressureSolver {
@@ -105,8 +104,13 @@ impl PressureSolver {
         self.solution.extend_from_slice(&cloud.pressure);
         // Scale for an all-zero right-hand side: the pressure differences present.
         let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
-        let q_max = self.boundary_offset.iter().map(|q| q.abs()).fold(0.0, Real::max);
-        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real * (p_max + q_max).max(1e-30);
+        let q_max = self
+            .boundary_offset
+            .iter()
+            .map(|q| q.abs())
+            .fold(0.0, Real::max);
+        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
+            * (p_max + q_max).max(1e-30);
         let report = self.solver.solve(
             &self.matrix,
             &self.rhs,
@@ -119,7 +123,8 @@ impl PressureSolver {
         // Starting from p = 0 (rest), the pull towards the previous pressure is
         // felt at the level ε·p: solve once more, pulling towards the first solution.
         if report.converged && cloud.pressure.iter().all(|&p| p == 0.0) {
-            let mean_diagonal = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
+            let mean_diagonal =
+                self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
             let pull = LEVEL_PULL * mean_diagonal / (1.0 + LEVEL_PULL);
             for i in 0..n {
                 self.rhs[i] += pull * self.solution[i];
@@ -132,15 +137,26 @@ impl PressureSolver {
                 scale,
                 numerics.ppe_max_iterations,
             );
-            report = SolveReport { iterations: report.iterations + second.iterations, ..second };
+            report = SolveReport {
+                iterations: report.iterations + second.iterations,
+                ..second
+            };
         }
         if report.converged {
             // The pull holds the level only weakly against the discrete
             // system's incompatibility: keep the mean pressure where it was.
             let previous_mean = cloud.pressure.iter().sum::<Real>() / n as Real;
             let mean = self.solution.iter().sum::<Real>() / n as Real;
-            let shift = if cloud.pressure.iter().all(|&p| p == 0.0) { 0.0 } else { mean - previous_mean };
-            cloud.pressure.iter_mut().zip(&self.solution).for_each(|(p, s)| *p = s - shift);
+            let shift = if cloud.pressure.iter().all(|&p| p == 0.0) {
+                0.0
+            } else {
+                mean - previous_mean
+            };
+            cloud
+                .pressure
+                .iter_mut()
+                .zip(&self.solution)
+                .for_each(|(p, s)| *p = s - shift);
         }
         report
     }
@@ -261,6 +277,7 @@ impl PressureSolver {
 
 /// ∇p/ρ at fluid point i, m/s², with boundary pressures p_b = p_s + q_b.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn pressure_acceleration(
     operators: &Operators,
     neighbours: &Neighbours,

@@ -513,7 +513,7 @@ impl Scene {
             ));
         }
         positive("numerics.viscous_number", numerics.viscous_number)?;
-        if !(numerics.max_time_step > 0.0) {
+        if numerics.max_time_step.is_nan() || numerics.max_time_step <= 0.0 {
             return Err(error(
                 "numerics.max_time_step",
                 format!("must be positive, got {}", numerics.max_time_step),

@@ -109,6 +109,68 @@ pub struct StepReport {
     pub regularised: usize,
     /// Which limit set Δt.
     pub limit: TimeStepLimits,
+    /// Wall time of each stage, s.
+    pub timings: StageTimings,
+}
+
+/// Wall time of the stages of one step, s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StageTimings {
+    /// Boundary points and neighbour search.
+    pub neighbours: Real,
+    /// M_i, B_i, o_i, L_ij.
+    pub operators: Real,
+    /// Interface points, normals and crossing fractions.
+    pub interface: Real,
+    /// Time step and prediction (viscosity, body forces).
+    pub prediction: Real,
+    /// Pressure equation: assembly and solve.
+    pub pressure: Real,
+    /// Velocity correction and move.
+    pub correction: Real,
+    /// Particle shifting and checks.
+    pub shifting: Real,
+}
+
+impl StageTimings {
+    /// Sum of the stages, s.
+    pub fn total(&self) -> Real {
+        self.neighbours
+            + self.operators
+            + self.interface
+            + self.prediction
+            + self.pressure
+            + self.correction
+            + self.shifting
+    }
+
+    /// Adds `other` stage by stage.
+    pub fn accumulate(&mut self, other: &StageTimings) {
+        self.neighbours += other.neighbours;
+        self.operators += other.operators;
+        self.interface += other.interface;
+        self.prediction += other.prediction;
+        self.pressure += other.pressure;
+        self.correction += other.correction;
+        self.shifting += other.shifting;
+    }
+}
+
+/// Lap timer for [`StageTimings`].
+struct StageClock(std::time::Instant);
+
+impl StageClock {
+    fn start() -> Self {
+        StageClock(std::time::Instant::now())
+    }
+
+    /// Seconds since the last lap.
+    fn lap(&mut self) -> Real {
+        let now = std::time::Instant::now();
+        let seconds = (now - self.0).as_secs_f64();
+        self.0 = now;
+        seconds
+    }
 }
 
 /// Scratch storage reused between steps.
@@ -252,6 +314,8 @@ impl Simulation {
         let body = self.physics.total_body_acceleration();
 
         // 1. Boundary points, neighbours, operators.
+        let mut clock = StageClock::start();
+        let mut timings = StageTimings::default();
         let w = &mut self.work;
         self.walls
             .project(&self.cloud.position, radius, &mut w.boundary);
@@ -261,8 +325,10 @@ impl Simulation {
             .extend(w.boundary.iter().map(|b| b.position));
         self.search
             .search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
+        timings.neighbours = clock.lap();
         w.operators
             .update(&w.all_positions, &w.neighbours, &self.domain, radius);
+        timings.operators = clock.lap();
         w.interface.update(
             &w.operators,
             &w.neighbours,
@@ -272,6 +338,8 @@ impl Simulation {
             spacing,
         );
 
+        timings.interface = clock.lap();
+
         // 2. Time step.
         let (natural_dt, mut limit) = time_step::limits(&self.cloud, &self.physics, &self.numerics);
         let mut dt = natural_dt;
@@ -279,7 +347,7 @@ impl Simulation {
             dt = dt_limit;
             limit = TimeStepLimits::CommunicationPoint;
         }
-        if !(dt > 1e-14 * spacing.max(1e-300)) || !dt.is_finite() {
+        if dt.is_nan() || dt <= 1e-14 * spacing.max(1e-300) || !dt.is_finite() {
             return Err(SolverError::TimeStepTooSmall {
                 time: start_time,
                 dt,
@@ -341,6 +409,8 @@ impl Simulation {
             }
         }
 
+        timings.prediction = clock.lap();
+
         // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
         w.all_velocity.truncate(n);
         w.all_velocity.copy_from_slice(&w.predicted);
@@ -368,6 +438,8 @@ impl Simulation {
             });
         }
 
+        timings.pressure = clock.lap();
+
         // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
         self.pressure.correct(
             &w.operators,
@@ -388,6 +460,8 @@ impl Simulation {
             .for_each(|(x, u)| *x = domain.wrap(*x + dt * u));
         keep_off_walls(&self.walls, &w.boundary, &mut self.cloud, spacing);
 
+        timings.correction = clock.lap();
+
         // 6. Particle shifting, tangential to interfaces and walls.
         if self.numerics.shifting > 0.0 {
             shifting::shift(
@@ -404,7 +478,9 @@ impl Simulation {
             );
         }
 
+        timings.shifting = clock.lap();
         let report = StepReport {
+            timings,
             dt,
             ppe_iterations: solve.iterations,
             ppe_residual: solve.relative_residual,

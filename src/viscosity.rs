@@ -23,6 +23,7 @@ fn viscosity_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Rea
 
 /// Explicit viscous acceleration (1/ρ_i)⟨∇·(μ∇u)⟩_i, m/s², into `out`.
 /// `velocity` holds fluid then boundary point velocities.
+#[allow(clippy::too_many_arguments)]
 pub fn explicit_acceleration(
     operators: &Operators,
     neighbours: &Neighbours,
@@ -71,7 +72,6 @@ impl ImplicitViscosity {
         max_iterations: usize,
         out: &mut [Vector],
     ) -> SolveReport {
-        let n = cloud.len();
         let mut total = SolveReport {
             iterations: 0,
             relative_residual: 0.0,
@@ -101,8 +101,8 @@ impl ImplicitViscosity {
             total.iterations += report.iterations;
             total.relative_residual = total.relative_residual.max(report.relative_residual);
             total.converged &= report.converged;
-            for i in 0..n {
-                out[i][axis] = self.component[i];
+            for (u, c) in out.iter_mut().zip(&self.component) {
+                u[axis] = *c;
             }
         }
         total

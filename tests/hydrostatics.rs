@@ -72,7 +72,8 @@ ppe_tolerance = 1e-10
         .filter(|(_, b)| (b[1] - interface).abs() < 0.1)
         .map(|(a, b)| (a[1] - b[1]).abs())
         .fold(0.0, f64::max);
-    let phase_crossed = (0..n).any(|i| (sim.cloud.position[i][1] < interface) != (start[i][1] < interface));
+    let phase_crossed =
+        (0..n).any(|i| (sim.cloud.position[i][1] < interface) != (start[i][1] < interface));
     let reference_speed = (g * height).sqrt();
     println!(
         "steps {} t = {:.3} s: pressure error {worst:.3e} of ρgH, max speed {:.3e}·√(gH), interface points moved {moved:.3e} m across it, PPE iterations {}",

@@ -47,7 +47,10 @@ fn the_good_scene_parses_and_seeds_both_fluids() {
 #[test]
 fn unknown_key() {
     let e = error_of(&GOOD.replace("viscosity = 10.0", "viscosity = 10.0\nviscocity = 3.0"));
-    assert!(e.contains("unknown field `viscocity`") && e.contains("line"), "{e}");
+    assert!(
+        e.contains("unknown field `viscocity`") && e.contains("line"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -59,7 +62,10 @@ fn negative_density() {
 #[test]
 fn region_outside_the_domain() {
     let e = error_of(&GOOD.replace("center = [0.5, 0.5]", "center = [0.9, 0.5]"));
-    assert!(e.contains("regions[1]") && e.contains("outside the domain"), "{e}");
+    assert!(
+        e.contains("regions[1]") && e.contains("outside the domain"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -79,8 +85,14 @@ fn wrong_type_and_missing_section() {
 #[test]
 fn bad_values_set_by_name_are_refused_and_named() {
     let mut scene = Scene::from_toml(GOOD).unwrap();
-    let e = scene.set("numerics.particle_spacing", "-0.01").unwrap_err().to_string();
-    assert!(e.contains("numerics.particle_spacing") && e.contains("-0.01"), "{e}");
+    let e = scene
+        .set("numerics.particle_spacing", "-0.01")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("numerics.particle_spacing") && e.contains("-0.01"),
+        "{e}"
+    );
     let e = scene.set("fluid1.density", "abc").unwrap_err().to_string();
     assert!(e.contains("fluid1.density") && e.contains("abc"), "{e}");
     let e = scene.set("no.such", "1").unwrap_err().to_string();

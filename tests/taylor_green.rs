@@ -37,9 +37,16 @@ ppe_tolerance = 1e-8
             speed * (k * x[0]).sin() * (k * x[1]).cos(),
             -speed * (k * x[0]).cos() * (k * x[1]).sin(),
         );
-        sim.cloud.pressure[i] = 0.25 * speed * speed * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos());
+        sim.cloud.pressure[i] =
+            0.25 * speed * speed * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos());
     }
-    let energy = |sim: &mpldd::simulation::Simulation| sim.cloud.velocity.iter().map(|u| 0.5 * u.norm_squared()).sum::<f64>();
+    let energy = |sim: &mpldd::simulation::Simulation| {
+        sim.cloud
+            .velocity
+            .iter()
+            .map(|u| 0.5 * u.norm_squared())
+            .sum::<f64>()
+    };
     let e0 = energy(&sim);
     let mut worst: f64 = 0.0;
     sim.advance_to(end, |s| {

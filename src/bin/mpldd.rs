@@ -6,7 +6,7 @@
 
 use mpldd::observables::{Observables, NAMES};
 use mpldd::scene::Scene;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -15,6 +15,8 @@ const USAGE: &str =
     "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]";
 
 struct RunArgs {
+    profile: bool,
+    steps: usize,
     scene: PathBuf,
     until: Option<f64>,
     sets: Vec<(String, String)>,
@@ -24,12 +26,15 @@ struct RunArgs {
 
 fn parse(args: &[String]) -> Result<RunArgs, String> {
     let mut it = args.iter();
-    match it.next().map(String::as_str) {
-        Some("run") => {}
+    let profile = match it.next().map(String::as_str) {
+        Some("run") => false,
+        Some("profile") => true,
         Some(other) => return Err(format!("unknown command '{other}'\n{USAGE}")),
         None => return Err(USAGE.to_string()),
-    }
+    };
     let mut run = RunArgs {
+        profile,
+        steps: 20,
         scene: PathBuf::new(),
         until: None,
         sets: Vec::new(),
@@ -59,6 +64,12 @@ fn parse(args: &[String]) -> Result<RunArgs, String> {
                 run.sets
                     .push((name.trim().to_string(), val.trim().to_string()));
             }
+            "--steps" => {
+                let v = value("--steps")?;
+                run.steps = v
+                    .parse()
+                    .map_err(|_| format!("--steps: '{v}' is not a whole number"))?;
+            }
             "--csv" => run.csv = Some(PathBuf::from(value("--csv")?)),
             "--quiet" => run.quiet = true,
             other if other.starts_with("--") => {
@@ -75,10 +86,74 @@ fn parse(args: &[String]) -> Result<RunArgs, String> {
     Ok(run)
 }
 
+/// Peak resident memory of this process, bytes (Linux), if known.
+fn peak_memory() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Runs `steps` steps after five warm-up steps and prints where the time goes.
+fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
+    let before = peak_memory().unwrap_or(0.0);
+    let mut sim = scene.build();
+    let n = sim.cloud.len();
+    for _ in 0..5 {
+        sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
+    }
+    let mut total = mpldd::simulation::StageTimings::default();
+    let mut iterations = 0usize;
+    let started = Instant::now();
+    for _ in 0..steps.max(1) {
+        let report = sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
+        total.accumulate(&report.timings);
+        iterations += report.ppe_iterations;
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let memory = peak_memory().map(|m| (m - before).max(0.0) / n as f64);
+    let steps = steps.max(1);
+    println!(
+        "{}: {n} points, {} boundary points, {steps} steps, {:.1} PPE iterations per step",
+        scene.name,
+        sim.last_step.boundary_points,
+        iterations as f64 / steps as f64
+    );
+    println!(
+        "{:.3e} point-steps/s ({:.2} ms per step), threads {}",
+        (n * steps) as f64 / wall,
+        1e3 * wall / steps as f64,
+        rayon::current_num_threads()
+    );
+    if let Some(m) = memory {
+        println!("peak memory {:.0} bytes per point", m);
+    }
+    let t = total.total().max(1e-12);
+    for (name, v) in [
+        ("neighbours", total.neighbours),
+        ("operators", total.operators),
+        ("interface", total.interface),
+        ("prediction", total.prediction),
+        ("pressure", total.pressure),
+        ("correction", total.correction),
+        ("shifting", total.shifting),
+    ] {
+        println!(
+            "  {name:<11} {:6.1} %  {:8.3} ms/step",
+            100.0 * v / t,
+            1e3 * v / steps as f64
+        );
+    }
+    Ok(())
+}
+
 fn run(args: RunArgs) -> Result<(), String> {
     let mut scene = Scene::from_file(&args.scene).map_err(|e| e.to_string())?;
     for (name, value) in &args.sets {
         scene.set(name, value).map_err(|e| e.to_string())?;
+    }
+    if args.profile {
+        return profile(&scene, args.steps);
     }
     let stop = args.until.unwrap_or(scene.experiment.stop_time);
     if !(stop > 0.0 && stop.is_finite()) {
@@ -131,7 +206,8 @@ fn run(args: RunArgs) -> Result<(), String> {
     let mut k = 1u64;
     loop {
         let target = (k as f64 * step).min(stop);
-        let quiet = args.quiet;
+        // The running status line only on a terminal; logs get the summary.
+        let quiet = args.quiet || !std::io::stderr().is_terminal();
         sim.advance_to(target, |s| {
             if !quiet && last_report.elapsed().as_secs_f64() > 1.0 {
                 let rate = s.steps as f64 * s.cloud.len() as f64 / started.elapsed().as_secs_f64();
