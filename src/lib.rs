@@ -8,6 +8,7 @@ pub mod interface;
 pub mod kernel;
 pub mod linear_solver;
 pub mod math;
+pub mod multigrid;
 pub mod neighbours;
 pub mod observables;
 pub mod operators;

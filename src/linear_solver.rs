@@ -57,8 +57,10 @@ pub enum PreconditionerKind {
     Jacobi,
     /// Incomplete LU without fill on contiguous blocks of rows (block Jacobi
     /// with ILU(0) blocks), one block per share of work, applied in parallel.
-    #[default]
     BlockIlu,
+    /// One V-cycle of aggregation algebraic multigrid ([`crate::multigrid`]).
+    #[default]
+    Multigrid,
 }
 
 /// A preconditioner M ≈ A, applied as z = M⁻¹ r.
@@ -68,6 +70,7 @@ pub struct Preconditioner {
     pub kind: PreconditionerKind,
     inverse_diagonal: Vec<Real>,
     blocks: Vec<IluBlock>,
+    multigrid: crate::multigrid::Multigrid,
 }
 
 /// ILU(0) factors of the diagonal block of rows [start, end).
@@ -201,11 +204,12 @@ impl Preconditioner {
                     .map(|(s, e)| IluBlock::factor(a, s, e))
                     .collect();
             }
+            PreconditionerKind::Multigrid => self.multigrid.setup(a),
         }
     }
 
     /// z = M⁻¹ r.
-    pub fn apply(&self, r: &[Real], z: &mut [Real]) {
+    pub fn apply(&mut self, r: &[Real], z: &mut [Real]) {
         match self.kind {
             PreconditionerKind::Jacobi => {
                 z.par_iter_mut()
@@ -226,6 +230,7 @@ impl Preconditioner {
                     .zip(self.blocks.par_iter())
                     .for_each(|(z, b)| b.solve(&r[b.start..b.end], z));
             }
+            PreconditionerKind::Multigrid => self.multigrid.apply(r, z),
         }
     }
 }
@@ -460,5 +465,65 @@ mod tests {
         // A warm start at the solution takes no iteration.
         let again = BiCgStab::default().solve(&a, &b, &mut x, 1e-8, 1.0, 1000);
         assert_eq!(again.iterations, 0);
+    }
+
+    /// A non-symmetric 2D convection–diffusion matrix on an m×m grid.
+    fn grid_matrix(m: usize) -> CsrMatrix {
+        let mut a = CsrMatrix::default();
+        a.offsets.push(0);
+        for y in 0..m {
+            for x in 0..m {
+                let i = y * m + x;
+                let mut diag = 1e-3;
+                for (dx, dy, w) in [(-1i64, 0i64, 1.2), (1, 0, 0.8), (0, -1, 1.0), (0, 1, 1.0)] {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    diag += w;
+                    if nx >= 0 && ny >= 0 && (nx as usize) < m && (ny as usize) < m {
+                        a.columns.push((ny as usize * m + nx as usize) as u32);
+                        a.values.push(-w);
+                    }
+                }
+                a.columns.push(i as u32);
+                a.values.push(diag);
+                a.diagonal.push(diag);
+                a.offsets.push(a.columns.len() as u32);
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn multigrid_preconditioner_beats_jacobi_on_a_grid() {
+        let a = grid_matrix(80);
+        let n = a.rows();
+        let exact: Vec<Real> = (0..n)
+            .map(|i| ((i % 80) as Real * 0.1).sin() + ((i / 80) as Real * 0.07).cos())
+            .collect();
+        let mut b = vec![0.0; n];
+        a.multiply(&exact, &mut b);
+        let mut iterations = Vec::new();
+        for kind in [
+            PreconditionerKind::Jacobi,
+            PreconditionerKind::BlockIlu,
+            PreconditionerKind::Multigrid,
+        ] {
+            let mut solver = BiCgStab::default();
+            solver.preconditioner.kind = kind;
+            let mut x = vec![0.0; n];
+            let report = solver.solve(&a, &b, &mut x, 1e-9, 1.0, 5000);
+            assert!(report.converged, "{kind:?}: {report:?}");
+            let err = x
+                .iter()
+                .zip(&exact)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, Real::max);
+            assert!(err < 1e-5, "{kind:?}: error {err}");
+            iterations.push(report.iterations);
+        }
+        println!(
+            "iterations: Jacobi {}, block ILU(0) {}, multigrid {}",
+            iterations[0], iterations[1], iterations[2]
+        );
+        assert!(iterations[2] * 3 < iterations[0], "{iterations:?}");
     }
 }

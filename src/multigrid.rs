@@ -1,0 +1,264 @@
+//! Aggregation algebraic multigrid: a V-cycle used as the preconditioner of
+//! BiCGSTAB for the pressure equation.
+//!
+//! Each level groups strongly coupled unknowns into aggregates (greedy, on
+//! the graph of the off-diagonal entries at least `STRENGTH` of the row's
+//! largest), the coarse matrix is the Galerkin product PᵀAP with the
+//! piecewise-constant P of the aggregates, and the cycle smooths with damped
+//! Jacobi, which parallelises. The coarse correction of plain aggregation is
+//! too short; it is scaled by `OVER_CORRECTION`.
+
+use crate::linear_solver::CsrMatrix;
+use crate::math::Real;
+use rayon::prelude::*;
+
+/// Relative size of an off-diagonal entry that makes a strong coupling.
+pub const STRENGTH: Real = 0.08;
+/// Damping of the Jacobi smoother.
+pub const JACOBI_DAMPING: Real = 0.7;
+/// Scale of the coarse-grid correction.
+pub const OVER_CORRECTION: Real = 1.6;
+/// Smoothing sweeps before and after the coarse correction.
+pub const SWEEPS: usize = 1;
+/// Levels stop coarsening below this many unknowns.
+pub const COARSEST: usize = 300;
+
+#[derive(Clone, Debug, Default)]
+struct Level {
+    matrix: CsrMatrix,
+    inverse_diagonal: Vec<Real>,
+    /// Aggregate (coarse unknown) of each unknown of this level.
+    aggregate: Vec<u32>,
+}
+
+/// The multigrid hierarchy of one matrix.
+#[derive(Clone, Debug, Default)]
+pub struct Multigrid {
+    levels: Vec<Level>,
+    /// Work vectors per level: right-hand side, solution, residual.
+    work: Vec<(Vec<Real>, Vec<Real>, Vec<Real>)>,
+}
+
+/// A copy of `a` with duplicate columns merged and each row sorted.
+fn merged(a: &CsrMatrix) -> CsrMatrix {
+    let n = a.rows();
+    let rows: Vec<Vec<(u32, Real)>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut row: Vec<(u32, Real)> = (a.offsets[i] as usize..a.offsets[i + 1] as usize)
+                .map(|k| (a.columns[k], a.values[k]))
+                .collect();
+            row.sort_unstable_by_key(|e| e.0);
+            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len());
+            for (c, v) in row {
+                match out.last_mut() {
+                    Some(last) if last.0 == c => last.1 += v,
+                    _ => out.push((c, v)),
+                }
+            }
+            out
+        })
+        .collect();
+    from_rows(rows)
+}
+
+fn from_rows(rows: Vec<Vec<(u32, Real)>>) -> CsrMatrix {
+    let mut m = CsrMatrix::default();
+    m.offsets.push(0);
+    for (i, row) in rows.iter().enumerate() {
+        let mut d = 0.0;
+        for &(c, v) in row {
+            m.columns.push(c);
+            m.values.push(v);
+            if c as usize == i {
+                d += v;
+            }
+        }
+        m.diagonal.push(d);
+        m.offsets.push(m.columns.len() as u32);
+    }
+    m
+}
+
+/// Greedy aggregation on strong couplings. Returns the aggregate of each row and their count.
+fn aggregate(a: &CsrMatrix) -> (Vec<u32>, usize) {
+    let n = a.rows();
+    const NONE: u32 = u32::MAX;
+    let strong = |i: usize| {
+        let (s, e) = (a.offsets[i] as usize, a.offsets[i + 1] as usize);
+        let largest = (s..e)
+            .filter(|&k| a.columns[k] as usize != i)
+            .map(|k| a.values[k].abs())
+            .fold(0.0, Real::max);
+        (s..e).filter(move |&k| {
+            a.columns[k] as usize != i && a.values[k].abs() >= STRENGTH * largest && largest > 0.0
+        })
+    };
+    let mut agg = vec![NONE; n];
+    let mut count = 0u32;
+    // Pass 1: a root and its strong neighbours, where none is taken yet.
+    for i in 0..n {
+        if agg[i] != NONE {
+            continue;
+        }
+        if strong(i).all(|k| agg[a.columns[k] as usize] == NONE) {
+            agg[i] = count;
+            for k in strong(i) {
+                agg[a.columns[k] as usize] = count;
+            }
+            count += 1;
+        }
+    }
+    // Pass 2: the rest join the aggregate of their strongest aggregated neighbour.
+    let snapshot = agg.clone();
+    for (i, g) in agg.iter_mut().enumerate() {
+        if *g != NONE {
+            continue;
+        }
+        let best = strong(i)
+            .filter(|&k| snapshot[a.columns[k] as usize] != NONE)
+            .max_by(|&x, &y| a.values[x].abs().total_cmp(&a.values[y].abs()));
+        if let Some(k) = best {
+            *g = snapshot[a.columns[k] as usize];
+        }
+    }
+    // Pass 3: isolated rows are aggregates of their own.
+    for a in agg.iter_mut() {
+        if *a == NONE {
+            *a = count;
+            count += 1;
+        }
+    }
+    (agg, count as usize)
+}
+
+/// Galerkin coarse matrix PᵀAP for piecewise-constant P.
+fn coarse_matrix(a: &CsrMatrix, agg: &[u32], coarse: usize) -> CsrMatrix {
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); coarse];
+    for (i, &g) in agg.iter().enumerate() {
+        members[g as usize].push(i as u32);
+    }
+    let rows: Vec<Vec<(u32, Real)>> = members
+        .par_iter()
+        .map(|fine_rows| {
+            let mut row: Vec<(u32, Real)> = Vec::new();
+            for &i in fine_rows {
+                let i = i as usize;
+                for k in a.offsets[i] as usize..a.offsets[i + 1] as usize {
+                    row.push((agg[a.columns[k] as usize], a.values[k]));
+                }
+            }
+            row.sort_unstable_by_key(|e| e.0);
+            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len() / 4 + 1);
+            for (c, v) in row {
+                match out.last_mut() {
+                    Some(last) if last.0 == c => last.1 += v,
+                    _ => out.push((c, v)),
+                }
+            }
+            out
+        })
+        .collect();
+    from_rows(rows)
+}
+
+impl Multigrid {
+    /// Builds the hierarchy for `a`.
+    pub fn setup(&mut self, a: &CsrMatrix) {
+        self.levels.clear();
+        let mut matrix = merged(a);
+        loop {
+            let n = matrix.rows();
+            let inverse_diagonal = matrix
+                .diagonal
+                .iter()
+                .map(|&d| if d != 0.0 { 1.0 / d } else { 0.0 })
+                .collect();
+            if n <= COARSEST || self.levels.len() >= 20 {
+                self.levels.push(Level {
+                    matrix,
+                    inverse_diagonal,
+                    aggregate: Vec::new(),
+                });
+                break;
+            }
+            let (aggregate, coarse_size) = aggregate(&matrix);
+            if coarse_size as Real > 0.8 * n as Real {
+                self.levels.push(Level {
+                    matrix,
+                    inverse_diagonal,
+                    aggregate: Vec::new(),
+                });
+                break;
+            }
+            let next = coarse_matrix(&matrix, &aggregate, coarse_size);
+            self.levels.push(Level {
+                matrix,
+                inverse_diagonal,
+                aggregate,
+            });
+            matrix = next;
+        }
+        self.work = self
+            .levels
+            .iter()
+            .map(|l| {
+                let n = l.matrix.rows();
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n])
+            })
+            .collect();
+    }
+
+    /// Number of levels.
+    pub fn depth(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// z = M⁻¹ r: one V-cycle from z = 0.
+    pub fn apply(&mut self, r: &[Real], z: &mut [Real]) {
+        self.work[0].0.copy_from_slice(r);
+        self.cycle(0);
+        z.copy_from_slice(&self.work[0].1);
+    }
+
+    fn smooth(level: &Level, b: &[Real], x: &mut [Real], residual: &mut [Real], sweeps: usize) {
+        for _ in 0..sweeps {
+            level.matrix.multiply(x, residual);
+            x.par_iter_mut()
+                .zip(residual.par_iter())
+                .zip(b.par_iter())
+                .zip(level.inverse_diagonal.par_iter())
+                .for_each(|(((x, ax), b), d)| *x += JACOBI_DAMPING * d * (b - ax));
+        }
+    }
+
+    fn cycle(&mut self, l: usize) {
+        let last = l + 1 == self.levels.len();
+        let (mut b, mut x, mut residual) = std::mem::take(&mut self.work[l]);
+        x.iter_mut().for_each(|v| *v = 0.0);
+        let level = &self.levels[l];
+        if last {
+            Self::smooth(level, &b, &mut x, &mut residual, 20);
+            self.work[l] = (b, x, residual);
+            return;
+        }
+        Self::smooth(level, &b, &mut x, &mut residual, SWEEPS);
+        level.matrix.multiply(&x, &mut residual);
+        {
+            let coarse_b = &mut self.work[l + 1].0;
+            coarse_b.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..b.len() {
+                coarse_b[level.aggregate[i] as usize] += b[i] - residual[i];
+            }
+        }
+        self.cycle(l + 1);
+        let level = &self.levels[l];
+        let coarse_x = &self.work[l + 1].1;
+        x.par_iter_mut()
+            .zip(level.aggregate.par_iter())
+            .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]);
+        Self::smooth(level, &b, &mut x, &mut residual, SWEEPS);
+        let _ = &mut b;
+        self.work[l] = (b, x, residual);
+    }
+}
