@@ -14,11 +14,15 @@
 //!   ∂p/∂n = ρ (g + a)·n of a wall at rest (method.md), eliminated onto the
 //!   source point.
 //!
+//! Near a corner a point mirrored twice (through two elements) carries the
+//! composition of the two rules: each rule applies to the once-mirrored
+//! point's value. Values are filled in order, parents first.
+//!
 //! A fluid at rest under gravity is then in discrete balance, and a flow
 //! towards a wall meets the pressure that stops it through the divergence.
 
-use crate::math::{Real, Vector};
-use crate::walls::{BoundaryPoint, WallCondition, Walls};
+use crate::math::{Matrix, Real, Vector};
+use crate::walls::{BoundaryPoint, WallCondition, Walls, NO_PARENT};
 
 /// Velocity of boundary point `b`, given the velocity of its source point.
 #[inline]
@@ -52,4 +56,82 @@ pub fn boundary_velocity_for_divergence(
 #[inline]
 pub fn pressure_offset(b: &BoundaryPoint, source_density: Real, body: &Vector) -> Real {
     -2.0 * b.distance * source_density * body.dot(&b.normal)
+}
+
+/// The value a boundary point's rule is applied to: its source's value, or
+/// for a twice-mirrored point its parent's (already computed) value.
+#[inline]
+fn input<'a>(b: &BoundaryPoint, fluid: &'a [Vector], boundary_values: &'a [Vector]) -> &'a Vector {
+    if b.parent == NO_PARENT {
+        &fluid[b.source as usize]
+    } else {
+        &boundary_values[b.parent as usize]
+    }
+}
+
+/// Appends to `out` (which holds the fluid values) the viscous-term velocity
+/// of every boundary point.
+pub fn fill_velocity(walls: &Walls, boundary: &[BoundaryPoint], out: &mut Vec<Vector>) {
+    let n = out.len();
+    for b in boundary {
+        let (fluid, values) = out.split_at(n);
+        let v = boundary_velocity(walls, b, input(b, fluid, values));
+        out.push(v);
+    }
+}
+
+/// Appends to `out` (which holds the fluid values of u*) the divergence
+/// velocity of every boundary point.
+pub fn fill_velocity_for_divergence(
+    walls: &Walls,
+    boundary: &[BoundaryPoint],
+    body: &Vector,
+    dt: Real,
+    out: &mut Vec<Vector>,
+) {
+    let n = out.len();
+    for b in boundary {
+        let (fluid, values) = out.split_at(n);
+        let v = boundary_velocity_for_divergence(walls, b, input(b, fluid, values), body, dt);
+        out.push(v);
+    }
+}
+
+/// q_b (p_b = p_s + q_b) of every boundary point, into `out`.
+pub fn fill_pressure_offsets(
+    boundary: &[BoundaryPoint],
+    density: &[Real],
+    body: &Vector,
+    out: &mut Vec<Real>,
+) {
+    out.clear();
+    for b in boundary {
+        let own = pressure_offset(b, density[b.source as usize], body);
+        let inherited = if b.parent == NO_PARENT {
+            0.0
+        } else {
+            out[b.parent as usize]
+        };
+        out.push(inherited + own);
+    }
+}
+
+/// The viscous velocity rule of boundary point `k` as an affine map of its
+/// source's velocity, u_b = R u_s + c.
+pub fn velocity_map(walls: &Walls, boundary: &[BoundaryPoint], k: usize) -> (Matrix, Vector) {
+    let b = &boundary[k];
+    let seg = &walls.segments[b.segment as usize];
+    let (r, c) = match seg.condition {
+        WallCondition::NoSlip => (-Matrix::identity(), 2.0 * seg.velocity),
+        WallCondition::FreeSlip => (
+            Matrix::identity() - 2.0 * b.normal * b.normal.transpose(),
+            2.0 * seg.velocity.dot(&b.normal) * b.normal,
+        ),
+    };
+    if b.parent == NO_PARENT {
+        (r, c)
+    } else {
+        let (rp, cp) = velocity_map(walls, boundary, b.parent as usize);
+        (r * rp, r * cp + c)
+    }
 }

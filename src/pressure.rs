@@ -17,7 +17,7 @@
 //! coefficient of [`crate::interface`], a fluid at rest under gravity with a
 //! flat interface is in discrete balance to round-off.
 
-use crate::boundary::pressure_offset;
+use crate::boundary::fill_pressure_offsets;
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
@@ -84,12 +84,7 @@ impl PressureSolver {
                 converged: true,
             };
         }
-        self.boundary_offset.clear();
-        self.boundary_offset.extend(
-            boundary
-                .iter()
-                .map(|b| pressure_offset(b, cloud.density[b.source as usize], &body)),
-        );
+        fill_pressure_offsets(boundary, &cloud.density, &body, &mut self.boundary_offset);
         self.assemble(
             operators,
             neighbours,

@@ -85,10 +85,10 @@ pub fn shift(
             let (xj, pj) = if j < n {
                 (positions[j], phase[j])
             } else {
-                let b = &boundary[j - n];
-                let s = b.source as usize;
-                let d = (positions[s] - b.foot).dot(&b.normal);
-                (positions[s] - 2.0 * d * b.normal, phase[s])
+                (
+                    ghost_position(boundary, positions, j - n),
+                    phase[boundary[j - n].source as usize],
+                )
             };
             let x = domain.separation(&xi, &xj);
             let r = x.norm();
@@ -146,4 +146,15 @@ pub fn shift(
         .par_iter_mut()
         .zip(work.par_iter())
         .for_each(|(x, d)| *x = domain.wrap(*x + d));
+}
+
+/// Position of boundary point `k` for the current (moved) fluid positions.
+fn ghost_position(boundary: &[BoundaryPoint], positions: &[Vector], k: usize) -> Vector {
+    let b = &boundary[k];
+    let base = if b.parent == crate::walls::NO_PARENT {
+        positions[b.source as usize]
+    } else {
+        ghost_position(boundary, positions, b.parent as usize)
+    };
+    b.reflect(&base)
 }

@@ -1,7 +1,7 @@
 //! A run: the point cloud, its walls and settings, and the projection time
 //! step that advances it (method.md, "One time step").
 
-use crate::boundary::{boundary_velocity, boundary_velocity_for_divergence};
+use crate::boundary;
 use crate::domain::Domain;
 use crate::interface::InterfaceGeometry;
 use crate::math::{Real, Vector};
@@ -357,12 +357,7 @@ impl Simulation {
         // 3. Predict u* = uⁿ + Δt [(1/ρ)∇·(μ∇u) + g + a].
         w.all_velocity.clear();
         w.all_velocity.extend_from_slice(&self.cloud.velocity);
-        let (walls, velocity) = (&self.walls, &self.cloud.velocity);
-        w.all_velocity.extend(
-            w.boundary
-                .iter()
-                .map(|b| boundary_velocity(walls, b, &velocity[b.source as usize])),
-        );
+        boundary::fill_velocity(&self.walls, &w.boundary, &mut w.all_velocity);
         let mut viscous_iterations = 0;
         w.predicted.resize(n, Vector::zeros());
         match self.numerics.viscosity {
@@ -414,11 +409,13 @@ impl Simulation {
         // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
         w.all_velocity.truncate(n);
         w.all_velocity.copy_from_slice(&w.predicted);
-        let walls = &self.walls;
-        let predicted = &w.predicted;
-        w.all_velocity.extend(w.boundary.iter().map(|b| {
-            boundary_velocity_for_divergence(walls, b, &predicted[b.source as usize], &body, dt)
-        }));
+        boundary::fill_velocity_for_divergence(
+            &self.walls,
+            &w.boundary,
+            &body,
+            dt,
+            &mut w.all_velocity,
+        );
         let solve = self.pressure.solve(
             &w.operators,
             &w.neighbours,
@@ -551,7 +548,10 @@ fn keep_off_walls(
     spacing: Real,
 ) {
     let gap = 0.1 * spacing;
-    for b in boundary {
+    for b in boundary
+        .iter()
+        .filter(|b| b.parent == crate::walls::NO_PARENT)
+    {
         let s = b.source as usize;
         let seg = &walls.segments[b.segment as usize];
         let d = (cloud.position[s] - seg.start).dot(&seg.normal);

@@ -1,13 +1,13 @@
 //! The viscous term (1/ρ)∇·(μ∇u) of the prediction, with Eq. 6 for ∇·(μ∇u).
 
-use crate::boundary::boundary_velocity;
+use crate::boundary::velocity_map;
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
-use crate::math::{Real, Vector, DIM};
+use crate::math::{Matrix, Real, Vector, DIM};
 use crate::neighbours::Neighbours;
 use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::settings::InterfaceMean;
-use crate::walls::{BoundaryPoint, WallCondition, Walls};
+use crate::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 
 /// μ of point or boundary point `j` (a boundary point takes its source's).
@@ -92,9 +92,12 @@ impl ImplicitViscosity {
             relative_residual: 0.0,
             converged: true,
         };
+        let maps: Vec<(Matrix, Vector)> = (0..boundary.len())
+            .map(|k| velocity_map(walls, boundary, k))
+            .collect();
         for axis in 0..DIM {
             self.assemble(
-                operators, neighbours, cloud, walls, boundary, mean, fraction, body, dt, axis,
+                &maps, operators, neighbours, cloud, boundary, mean, fraction, body, dt, axis,
             );
             self.component.clear();
             self.component
@@ -126,10 +129,10 @@ impl ImplicitViscosity {
     #[allow(clippy::too_many_arguments)]
     fn assemble(
         &mut self,
+        maps: &[(Matrix, Vector)],
         operators: &Operators,
         neighbours: &Neighbours,
         cloud: &PointCloud,
-        walls: &Walls,
         boundary: &[BoundaryPoint],
         mean: InterfaceMean,
         fraction: &[Real],
@@ -175,20 +178,14 @@ impl ImplicitViscosity {
                         cols[k + 1] = j as u32;
                         vals[k + 1] = -c;
                     } else {
-                        let bp = &boundary[j - n];
-                        let s = bp.source as usize;
-                        let seg = &walls.segments[bp.segment as usize];
-                        // u_b = R u_s + r: its same-axis factor R_aa is implicit on the
+                        let s = boundary[j - n].source as usize;
+                        // u_b = R u_s + c: its same-axis factor R_aa is implicit on the
                         // source's column, the rest (other axes, wall velocity) lagged to uⁿ.
-                        let same_axis = match seg.condition {
-                            WallCondition::NoSlip => -1.0,
-                            WallCondition::FreeSlip => {
-                                1.0 - 2.0 * bp.normal[axis] * bp.normal[axis]
-                            }
-                        };
+                        let (r, shift) = &maps[j - n];
+                        let same_axis = r[(axis, axis)];
                         cols[k + 1] = s as u32;
                         vals[k + 1] = -c * same_axis;
-                        let lagged = boundary_velocity(walls, bp, &cloud.velocity[s])[axis]
+                        let lagged = (r * cloud.velocity[s] + shift)[axis]
                             - same_axis * cloud.velocity[s][axis];
                         b += c * lagged;
                     }

@@ -68,6 +68,21 @@ pub struct BoundaryPoint {
     pub distance: Real,
     /// Index of the wall element.
     pub segment: u32,
+    /// For a point mirrored twice (near a corner, through two elements): the
+    /// index of the once-mirrored point it is the mirror image of; [`NO_PARENT`] otherwise.
+    /// `foot`, `normal`, `distance` and `segment` then describe the second reflection.
+    pub parent: u32,
+}
+
+/// [`BoundaryPoint::parent`] of a point mirrored once.
+pub const NO_PARENT: u32 = u32::MAX;
+
+impl BoundaryPoint {
+    /// Mirror image of `x` through this point's (last) wall line.
+    #[inline]
+    pub fn reflect(&self, x: &Vector) -> Vector {
+        x - 2.0 * (x - self.foot).dot(&self.normal) * self.normal
+    }
 }
 
 /// All wall elements of a scene.
@@ -121,6 +136,7 @@ impl Walls {
             return;
         }
         for (i, x) in positions.iter().enumerate() {
+            let first = out.len();
             for (s, seg) in self.segments.iter().enumerate() {
                 let d = (x - seg.start).dot(&seg.normal);
                 if d < 0.0 || d >= radius {
@@ -139,7 +155,35 @@ impl Walls {
                     source: i as u32,
                     distance: d,
                     segment: s as u32,
+                    parent: NO_PARENT,
                 });
+            }
+            // Near a corner: the image of each once-mirrored point through the
+            // other walls' lines, so that the support is complete there too.
+            let last = out.len();
+            for k in first..last {
+                for m in first..last {
+                    if m <= k || out[m].segment == out[k].segment {
+                        continue;
+                    }
+                    let parent = out[k];
+                    let other = out[m];
+                    let d = (parent.position - other.foot).dot(&other.normal);
+                    if !(0.0..radius).contains(&d) {
+                        continue;
+                    }
+                    let foot = parent.position - d * other.normal;
+                    let position = parent.position - 2.0 * d * other.normal;
+                    out.push(BoundaryPoint {
+                        position,
+                        foot,
+                        normal: other.normal,
+                        source: i as u32,
+                        distance: d,
+                        segment: other.segment,
+                        parent: k as u32,
+                    });
+                }
             }
         }
     }
