@@ -47,6 +47,8 @@ pub struct Operators {
     pub regularised: usize,
     /// Number of points whose Laplacian fell back to plain weights (see [`LAPLACIAN_FALLBACK`]).
     pub laplacian_fallbacks: usize,
+    /// Which Laplacian weights are built.
+    pub laplacian: LaplacianKind,
 }
 
 /// Splits a CSR value buffer into one mutable slice per row.
@@ -89,6 +91,94 @@ pub fn renormalisation_tensor(moment: &Matrix) -> (Matrix, bool) {
         * Matrix::from_diagonal(&inverse_values)
         * eigen.eigenvectors.transpose();
     (inv, changed)
+}
+
+/// Which weights the Laplacian (Eq. 6) uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LaplacianKind {
+    /// L_ij = W_ij (1 − x_ij·B_i o_i), as printed: exact for isotropic
+    /// quadratics on any cloud, for all quadratics only where Σ L x xᵀ is isotropic.
+    #[default]
+    Ldd,
+    /// L_ij = W_ij (a + b·x_ij + x_ijᵀ Q x_ij) with Q traceless, chosen so that
+    /// Σ L x = 0 and Σ L x xᵀ = 2I: exact for every quadratic on any cloud, and
+    /// equal to the printed weights wherever those are already isotropic.
+    Corrected,
+}
+
+/// Number of basis terms (and constraints) of the corrected Laplacian.
+const CORRECTED_TERMS: usize = DIM + DIM * (DIM + 1) / 2;
+
+/// The corrected Laplacian weights of [`LaplacianKind::Corrected`], scaled so
+/// that Σ_j c_ij (f_j − f_i) is the Laplacian. False when the system is singular.
+pub fn corrected_laplacian_weights(
+    separation: &[Vector],
+    weight: &[Real],
+    out: &mut [Real],
+) -> bool {
+    type Square = nalgebra::SMatrix<Real, CORRECTED_TERMS, CORRECTED_TERMS>;
+    type Column = nalgebra::SVector<Real, CORRECTED_TERMS>;
+    // Basis of the weight polynomial: 1, x_a, and the traceless quadratics
+    // x_a x_b (a < b), x_a² − x_d² (a < d).
+    let basis = |x: &Vector| {
+        let mut p = Column::zeros();
+        let mut k = 0;
+        p[k] = 1.0;
+        k += 1;
+        for a in 0..DIM {
+            p[k] = x[a];
+            k += 1;
+        }
+        for a in 0..DIM {
+            for b in a + 1..DIM {
+                p[k] = x[a] * x[b];
+                k += 1;
+            }
+        }
+        for a in 0..DIM - 1 {
+            p[k] = x[a] * x[a] - x[DIM - 1] * x[DIM - 1];
+            k += 1;
+        }
+        p
+    };
+    // Moments the weights must reproduce: x_a (→ 0) and x_a x_b, a ≤ b (→ 2δ_ab).
+    let moments = |x: &Vector| {
+        let mut m = Column::zeros();
+        let mut k = 0;
+        for a in 0..DIM {
+            m[k] = x[a];
+            k += 1;
+        }
+        for a in 0..DIM {
+            for b in a..DIM {
+                m[k] = x[a] * x[b];
+                k += 1;
+            }
+        }
+        m
+    };
+    let mut system = Square::zeros();
+    for (x, &w) in separation.iter().zip(weight) {
+        system += w * moments(x) * basis(x).transpose();
+    }
+    let mut target = Column::zeros();
+    let mut k = DIM;
+    for a in 0..DIM {
+        for b in a..DIM {
+            if a == b {
+                target[k] = 2.0;
+            }
+            k += 1;
+        }
+    }
+    let Some(alpha) = system.lu().solve(&target) else {
+        return false;
+    };
+    for ((x, &w), c) in separation.iter().zip(weight).zip(out.iter_mut()) {
+        *c = w * basis(x).dot(&alpha);
+    }
+    out.iter().all(|c| c.is_finite())
 }
 
 /// Weights c_ij = W_ij p(x_ij)·α with p = (x, x⊗x) such that Σ_j c_ij (f_j − f_i)
@@ -152,6 +242,7 @@ impl Operators {
     ) {
         let n = neighbours.len();
         let pairs = neighbours.pair_count();
+        let kind = self.laplacian;
         self.renormalisation_tensor.resize(n, Matrix::zeros());
         self.offset_vector.resize(n, Vector::zeros());
         self.laplacian_scale.resize(n, 0.0);
@@ -195,8 +286,11 @@ impl Operators {
                 }
                 // A strongly one-sided support (a corner) can make Σ L_ij |x_ij|²
                 // vanish or turn negative: fall back to least-squares weights there.
-                let mut fallback = norm < LAPLACIAN_FALLBACK * plain_norm;
-                if fallback {
+                let mut fallback = false;
+                if kind == LaplacianKind::Corrected && corrected_laplacian_weights(sep, w, l) {
+                    norm = 2.0 * DIM as Real;
+                } else if norm < LAPLACIAN_FALLBACK * plain_norm {
+                    fallback = true;
                     if least_squares_laplacian_weights(sep, w, l) {
                         norm = 2.0 * DIM as Real;
                     } else {
@@ -417,10 +511,39 @@ mod tests {
         }
     }
 
+    #[test]
+    fn corrected_laplacian_is_exact_for_every_quadratic() {
+        let h = 1.0 / 30.0;
+        let points = cloud(h, 0.3, 3);
+        let (nb, mut ops) = operators_of(&points, 3.0 * h);
+        ops.laplacian = LaplacianKind::Corrected;
+        let domain = Domain::new(Vector::new(0.0, 0.0), Vector::new(1.0, 1.0));
+        ops.update(&points, &nb, &domain, 3.0 * h);
+        let f: Vec<Real> = points
+            .iter()
+            .map(|x| 3.0 * x[0] * x[0] + 2.0 * x[0] * x[1] - x[1] * x[1] + x[0])
+            .collect();
+        let worst = (0..points.len())
+            .map(|i| (ops.laplacian_at(&nb, i, 0.0, |j| f[j] - f[i]) - 4.0).abs())
+            .fold(0.0, Real::max);
+        assert!(worst < 1e-7, "corrected Laplacian error {worst}");
+    }
+
     /// Max interior errors of the gradient and Laplacian of f = sin(2x) cos(3y).
     fn smooth_field_errors(h: Real, jitter: Real) -> (Real, Real) {
+        smooth_field_errors_with(h, jitter, LaplacianKind::Ldd)
+    }
+
+    fn smooth_field_errors_with(h: Real, jitter: Real, kind: LaplacianKind) -> (Real, Real) {
         let points = cloud(h, jitter, 7);
-        let (nb, ops) = operators_of(&points, 3.0 * h);
+        let domain = Domain::new(Vector::new(0.0, 0.0), Vector::new(1.0, 1.0));
+        let mut nb = Neighbours::default();
+        BruteForce.search(&points, points.len(), &domain, 3.0 * h, &mut nb);
+        let mut ops = Operators {
+            laplacian: kind,
+            ..Default::default()
+        };
+        ops.update(&points, &nb, &domain, 3.0 * h);
         let f = |x: &Vector| (2.0 * x[0]).sin() * (3.0 * x[1]).cos();
         let values: Vec<Real> = points.iter().map(f).collect();
         let (mut eg, mut el): (Real, Real) = (0.0, 0.0);
@@ -454,6 +577,15 @@ mod tests {
             let order_g = (g1 / g2).log2();
             let order_l = (l1 / l2).log2();
             println!("{label}: gradient error {g1:.3e} → {g2:.3e} (order {order_g:.2}), Laplacian error {l1:.3e} → {l2:.3e} (order {order_l:.2})");
+            let (c1, c2) = (
+                smooth_field_errors_with(coarse, jitter, LaplacianKind::Corrected).1,
+                smooth_field_errors_with(fine, jitter, LaplacianKind::Corrected).1,
+            );
+            println!(
+                "{label}: corrected Laplacian error {c1:.3e} → {c2:.3e} (order {:.2})",
+                (c1 / c2).log2()
+            );
+            assert!(c2 < c1, "corrected Laplacian does not converge on {label}");
             if jitter == 0.0 {
                 assert!(order_g >= 1.8, "gradient order {order_g}");
                 assert!(order_l >= 1.8, "Laplacian order {order_l}");

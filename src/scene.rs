@@ -204,9 +204,11 @@ pub struct NumericsSpec {
     pub max_time_step: Option<Real>,
     /// "explicit" or "implicit".
     pub viscosity: Option<crate::settings::ViscosityScheme>,
-    /// "harmonic" or "arithmetic".
+    /// "ldd" (as printed) or "corrected".
+    pub laplacian: Option<crate::operators::LaplacianKind>,
+    /// "sharp", "harmonic" or "arithmetic".
     pub pressure_mean: Option<crate::settings::InterfaceMean>,
-    /// "harmonic" or "arithmetic".
+    /// "sharp", "harmonic" or "arithmetic".
     pub viscosity_mean: Option<crate::settings::InterfaceMean>,
     /// Shifting coefficient.
     pub shifting: Option<Real>,
@@ -325,6 +327,7 @@ impl Scene {
             viscous_number: s.viscous_number.unwrap_or(d.viscous_number),
             max_time_step: s.max_time_step.unwrap_or(d.max_time_step),
             viscosity: s.viscosity.unwrap_or(d.viscosity),
+            laplacian: s.laplacian.unwrap_or(d.laplacian),
             pressure_mean: s.pressure_mean.unwrap_or(d.pressure_mean),
             viscosity_mean: s.viscosity_mean.unwrap_or(d.viscosity_mean),
             shifting: s.shifting.unwrap_or(d.shifting),
@@ -436,6 +439,18 @@ impl Scene {
                         return Err(error(
                             name,
                             format!("'{other}' is neither 'explicit' nor 'implicit'"),
+                        ))
+                    }
+                })
+            }
+            "numerics.laplacian" => {
+                self.numerics.laplacian = Some(match value.trim() {
+                    "ldd" => crate::operators::LaplacianKind::Ldd,
+                    "corrected" => crate::operators::LaplacianKind::Corrected,
+                    other => {
+                        return Err(error(
+                            name,
+                            format!("'{other}' is neither 'ldd' nor 'corrected'"),
                         ))
                     }
                 })

@@ -67,6 +67,8 @@ pub struct Numerics {
     pub max_time_step: Real,
     /// Viscous integration scheme.
     pub viscosity: ViscosityScheme,
+    /// Which Laplacian weights (Eq. 6 as printed, or corrected).
+    pub laplacian: crate::operators::LaplacianKind,
     /// Interface average of 1/ρ in the pressure equation.
     pub pressure_mean: InterfaceMean,
     /// Interface average of μ in the viscous term.
@@ -90,6 +92,7 @@ impl Default for Numerics {
             viscous_number: 0.1,
             max_time_step: Real::INFINITY,
             viscosity: ViscosityScheme::Explicit,
+            laplacian: crate::operators::LaplacianKind::Ldd,
             pressure_mean: InterfaceMean::Sharp,
             viscosity_mean: InterfaceMean::Sharp,
             shifting: 0.05,

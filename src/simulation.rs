@@ -326,6 +326,7 @@ impl Simulation {
         self.search
             .search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
         timings.neighbours = clock.lap();
+        w.operators.laplacian = self.numerics.laplacian;
         w.operators
             .update(&w.all_positions, &w.neighbours, &self.domain, radius);
         timings.operators = clock.lap();

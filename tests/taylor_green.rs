@@ -6,7 +6,7 @@ mod common;
 use std::f64::consts::PI;
 
 /// Largest relative deviation of the kinetic energy from exp(−4νk²t) over [0, end].
-fn energy_error(spacing: f64, end: f64) -> (f64, usize, u64) {
+fn energy_error(spacing: f64, end: f64, laplacian: &str) -> (f64, usize, u64) {
     let (nu, speed) = (0.01, 1.0);
     let scene = common::scene(&format!(
         r#"
@@ -27,6 +27,7 @@ rectangle = {{ min = [0.0, 0.0], max = [1.0, 1.0] }}
 [numerics]
 particle_spacing = {spacing}
 ppe_tolerance = 1e-8
+laplacian = "{laplacian}"
 "#
     ));
     let mut sim = scene.build();
@@ -61,12 +62,14 @@ ppe_tolerance = 1e-8
 #[test]
 fn kinetic_energy_decays_at_the_viscous_rate() {
     let end = 0.5;
-    let (coarse, n1, s1) = energy_error(1.0 / 32.0, end);
-    let (fine, n2, s2) = energy_error(1.0 / 64.0, end);
-    println!(
-        "Taylor–Green, Re = 100, to t = {end} s: δr = 1/32 ({n1} points, {s1} steps) error {coarse:.3e}; δr = 1/64 ({n2} points, {s2} steps) error {fine:.3e}; order {:.2}",
+    for laplacian in ["ldd", "corrected"] {
+        let (coarse, n1, s1) = energy_error(1.0 / 32.0, end, laplacian);
+        let (fine, n2, s2) = energy_error(1.0 / 64.0, end, laplacian);
+        println!(
+        "Taylor–Green, Re = 100, {laplacian} Laplacian, to t = {end} s: δr = 1/32 ({n1} points, {s1} steps) error {coarse:.3e}; δr = 1/64 ({n2} points, {s2} steps) error {fine:.3e}; order {:.2}",
         (coarse / fine).log2()
     );
-    assert!(fine < 0.02, "kinetic energy off by {fine}");
-    assert!(fine < coarse, "no convergence: {coarse} → {fine}");
+        assert!(fine < 0.02, "kinetic energy off by {fine}");
+        assert!(fine < coarse, "no convergence: {coarse} → {fine}");
+    }
 }
