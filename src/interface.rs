@@ -19,17 +19,39 @@
 use crate::domain::Domain;
 use crate::math::{Matrix, Real, Vector, DIM};
 use crate::neighbours::Neighbours;
-use crate::operators::{rows_mut, Operators};
+use crate::operators::Operators;
 use crate::points::{PointCloud, DISPERSED};
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
 
+/// Crossing fractions θ_ij, stored only for the rows (points) that have
+/// neighbours of the other fluid; 1 everywhere else.
+#[derive(Clone, Debug, Default)]
+pub struct PairFractions {
+    row_start: Vec<u32>,
+    values: Vec<Real>,
+}
+
+impl PairFractions {
+    /// `row_start` of a row without pairs of different fluids.
+    pub const NONE: u32 = u32::MAX;
+
+    /// θ of the `k`-th neighbour of point `i`.
+    #[inline]
+    pub fn get(&self, i: usize, k: usize) -> Real {
+        match self.row_start[i] {
+            Self::NONE => 1.0,
+            start => self.values[start as usize + k],
+        }
+    }
+}
+
 /// Interface geometry of one step.
 #[derive(Clone, Debug, Default)]
 pub struct InterfaceGeometry {
-    /// Per neighbour pair (CSR order): the fraction θ_ij of x_i → x_j on i's
+    /// Per neighbour pair: the fraction θ_ij of x_i → x_j on i's
     /// side of the interface (1 for pairs of the same fluid).
-    pub fraction: Vec<Real>,
+    pub fraction: PairFractions,
     /// Per point: unit normal of the interface pointing into fluid 2 (zero away from it).
     pub normal: Vec<Vector>,
     /// Per point: offset from the point to its interface plane's reference point, m
@@ -64,8 +86,6 @@ impl InterfaceGeometry {
         spacing: Real,
     ) {
         let n = cloud.len();
-        self.fraction.clear();
-        self.fraction.resize(neighbours.pair_count(), 1.0);
         self.normal.resize(n, Vector::zeros());
         self.plane_offset.resize(n, Vector::zeros());
         self.is_interface_point.resize(n, false);
@@ -196,34 +216,56 @@ impl InterfaceGeometry {
             }
         }
 
-        // Crossing fractions of the pairs of different fluids.
-        let rows = rows_mut(&mut self.fraction, &neighbours.offsets);
-        rows.into_par_iter().enumerate().for_each(|(i, theta)| {
-            let Some(plane) = planes[i] else {
-                return;
-            };
-            let pi = cloud.phase[i];
-            let start = neighbours.offsets[i] as usize;
-            let nbrs = neighbours.of(i);
-            let plane = Some(plane);
-            for (k, &j) in nbrs.iter().enumerate() {
-                let j = j as usize;
-                if phase_of(cloud, boundary, j) == pi {
-                    continue;
+        // Crossing fractions of the pairs of different fluids (0.5 where no
+        // plane is known), stored for the rows that have such pairs only.
+        let rows: Vec<Option<Vec<Real>>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let pi = cloud.phase[i];
+                let nbrs = neighbours.of(i);
+                if !nbrs
+                    .iter()
+                    .any(|&j| phase_of(cloud, boundary, j as usize) != pi)
+                {
+                    return None;
                 }
-                theta[k] = match plane {
-                    Some((reference, n)) if n.norm_squared() > 0.0 => {
-                        let phi_i = -reference.dot(&n);
-                        let phi_j = (operators.separation[start + k] - reference).dot(&n);
-                        if phi_i * phi_j < 0.0 {
-                            (phi_i / (phi_i - phi_j)).clamp(0.0, 1.0)
-                        } else {
-                            0.5
+                let start = neighbours.offsets[i] as usize;
+                let theta = nbrs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &j)| {
+                        if phase_of(cloud, boundary, j as usize) == pi {
+                            return 1.0;
                         }
-                    }
-                    _ => 0.5,
-                };
+                        match planes[i] {
+                            Some((reference, n)) => {
+                                let phi_i = -reference.dot(&n);
+                                let phi_j = (operators.separation[start + k] - reference).dot(&n);
+                                if phi_i * phi_j < 0.0 {
+                                    (phi_i / (phi_i - phi_j)).clamp(0.0, 1.0)
+                                } else {
+                                    0.5
+                                }
+                            }
+                            None => 0.5,
+                        }
+                    })
+                    .collect();
+                Some(theta)
+            })
+            .collect();
+        self.fraction.row_start.clear();
+        self.fraction.values.clear();
+        for row in rows {
+            match row {
+                Some(theta) => {
+                    self.fraction
+                        .row_start
+                        .push(self.fraction.values.len() as u32);
+                    self.fraction.values.extend(theta);
+                }
+                None => self.fraction.row_start.push(PairFractions::NONE),
             }
-        });
+        }
     }
 }

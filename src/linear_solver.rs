@@ -208,8 +208,8 @@ impl Preconditioner {
         }
     }
 
-    /// z = M⁻¹ r.
-    pub fn apply(&mut self, r: &[Real], z: &mut [Real]) {
+    /// z = M⁻¹ r, for the matrix `a` it was factored for.
+    pub fn apply(&mut self, a: &CsrMatrix, r: &[Real], z: &mut [Real]) {
         match self.kind {
             PreconditionerKind::Jacobi => {
                 z.par_iter_mut()
@@ -230,7 +230,7 @@ impl Preconditioner {
                     .zip(self.blocks.par_iter())
                     .for_each(|(z, b)| b.solve(&r[b.start..b.end], z));
             }
-            PreconditionerKind::Multigrid => self.multigrid.apply(r, z),
+            PreconditionerKind::Multigrid => self.multigrid.apply(a, r, z),
         }
     }
 }
@@ -335,7 +335,7 @@ impl BiCgStab {
                 .zip(self.r.par_iter())
                 .zip(self.v.par_iter())
                 .for_each(|((p, r), v)| *p = r + beta * (*p - omega * v));
-            self.preconditioner.apply(&self.p, &mut self.y);
+            self.preconditioner.apply(a, &self.p, &mut self.y);
             a.multiply(&self.y, &mut self.v);
             let r0v = dot(&self.r0, &self.v);
             if r0v == 0.0 || !r0v.is_finite() {
@@ -362,7 +362,7 @@ impl BiCgStab {
                     converged: true,
                 };
             }
-            self.preconditioner.apply(&self.s, &mut self.z);
+            self.preconditioner.apply(a, &self.s, &mut self.z);
             a.multiply(&self.z, &mut self.t);
             let tt = dot(&self.t, &self.t);
             omega = if tt > 0.0 {

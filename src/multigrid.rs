@@ -35,31 +35,10 @@ struct Level {
 #[derive(Clone, Debug, Default)]
 pub struct Multigrid {
     levels: Vec<Level>,
+    /// Rows of the finest matrix (level 0 holds no copy of it).
+    fine_rows: usize,
     /// Work vectors per level: right-hand side, solution, residual.
     work: Vec<(Vec<Real>, Vec<Real>, Vec<Real>)>,
-}
-
-/// A copy of `a` with duplicate columns merged and each row sorted.
-fn merged(a: &CsrMatrix) -> CsrMatrix {
-    let n = a.rows();
-    let rows: Vec<Vec<(u32, Real)>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let mut row: Vec<(u32, Real)> = (a.offsets[i] as usize..a.offsets[i + 1] as usize)
-                .map(|k| (a.columns[k], a.values[k]))
-                .collect();
-            row.sort_unstable_by_key(|e| e.0);
-            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len());
-            for (c, v) in row {
-                match out.last_mut() {
-                    Some(last) if last.0 == c => last.1 += v,
-                    _ => out.push((c, v)),
-                }
-            }
-            out
-        })
-        .collect();
-    from_rows(rows)
 }
 
 fn from_rows(rows: Vec<Vec<(u32, Real)>>) -> CsrMatrix {
@@ -163,47 +142,57 @@ fn coarse_matrix(a: &CsrMatrix, agg: &[u32], coarse: usize) -> CsrMatrix {
 }
 
 impl Multigrid {
-    /// Builds the hierarchy for `a`.
+    /// Builds the hierarchy for `a` (which the cycle then uses as its finest
+    /// level, without a copy: pass the same matrix to [`Multigrid::apply`]).
     pub fn setup(&mut self, a: &CsrMatrix) {
         self.levels.clear();
-        let mut matrix = merged(a);
+        self.fine_rows = a.rows();
+        let mut matrix = CsrMatrix::default();
         loop {
-            let n = matrix.rows();
-            let inverse_diagonal = matrix
+            let fine = if self.levels.is_empty() { a } else { &matrix };
+            let n = fine.rows();
+            let inverse_diagonal = fine
                 .diagonal
                 .iter()
                 .map(|&d| if d != 0.0 { 1.0 / d } else { 0.0 })
                 .collect();
             if n <= COARSEST || self.levels.len() >= 20 {
+                let own = std::mem::take(&mut matrix);
                 self.levels.push(Level {
-                    matrix,
+                    matrix: own,
                     inverse_diagonal,
                     aggregate: Vec::new(),
                 });
                 break;
             }
-            let (aggregate, coarse_size) = aggregate(&matrix);
+            let (aggregate, coarse_size) = aggregate(fine);
             if coarse_size as Real > 0.8 * n as Real {
+                let own = std::mem::take(&mut matrix);
                 self.levels.push(Level {
-                    matrix,
+                    matrix: own,
                     inverse_diagonal,
                     aggregate: Vec::new(),
                 });
                 break;
             }
-            let next = coarse_matrix(&matrix, &aggregate, coarse_size);
+            let next = coarse_matrix(fine, &aggregate, coarse_size);
+            let own = std::mem::replace(&mut matrix, next);
             self.levels.push(Level {
-                matrix,
+                matrix: own,
                 inverse_diagonal,
                 aggregate,
             });
-            matrix = next;
         }
         self.work = self
             .levels
             .iter()
-            .map(|l| {
-                let n = l.matrix.rows();
+            .enumerate()
+            .map(|(k, l)| {
+                let n = if k == 0 {
+                    self.fine_rows
+                } else {
+                    l.matrix.rows()
+                };
                 (vec![0.0; n], vec![0.0; n], vec![0.0; n])
             })
             .collect();
@@ -214,16 +203,23 @@ impl Multigrid {
         self.levels.len()
     }
 
-    /// z = M⁻¹ r: one V-cycle from z = 0.
-    pub fn apply(&mut self, r: &[Real], z: &mut [Real]) {
+    /// z = M⁻¹ r: one V-cycle from z = 0, for the matrix `a` given to setup.
+    pub fn apply(&mut self, a: &CsrMatrix, r: &[Real], z: &mut [Real]) {
         self.work[0].0.copy_from_slice(r);
-        self.cycle(0);
+        self.cycle(a, 0);
         z.copy_from_slice(&self.work[0].1);
     }
 
-    fn smooth(level: &Level, b: &[Real], x: &mut [Real], residual: &mut [Real], sweeps: usize) {
+    fn smooth(
+        matrix: &CsrMatrix,
+        level: &Level,
+        b: &[Real],
+        x: &mut [Real],
+        residual: &mut [Real],
+        sweeps: usize,
+    ) {
         for _ in 0..sweeps {
-            level.matrix.multiply(x, residual);
+            matrix.multiply(x, residual);
             x.par_iter_mut()
                 .zip(residual.par_iter())
                 .zip(b.par_iter())
@@ -232,18 +228,19 @@ impl Multigrid {
         }
     }
 
-    fn cycle(&mut self, l: usize) {
+    fn cycle(&mut self, fine: &CsrMatrix, l: usize) {
         let last = l + 1 == self.levels.len();
         let (mut b, mut x, mut residual) = std::mem::take(&mut self.work[l]);
         x.iter_mut().for_each(|v| *v = 0.0);
         let level = &self.levels[l];
+        let matrix = if l == 0 { fine } else { &level.matrix };
         if last {
-            Self::smooth(level, &b, &mut x, &mut residual, 20);
+            Self::smooth(matrix, level, &b, &mut x, &mut residual, 20);
             self.work[l] = (b, x, residual);
             return;
         }
-        Self::smooth(level, &b, &mut x, &mut residual, SWEEPS);
-        level.matrix.multiply(&x, &mut residual);
+        Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
+        matrix.multiply(&x, &mut residual);
         {
             let coarse_b = &mut self.work[l + 1].0;
             coarse_b.iter_mut().for_each(|v| *v = 0.0);
@@ -251,13 +248,14 @@ impl Multigrid {
                 coarse_b[level.aggregate[i] as usize] += b[i] - residual[i];
             }
         }
-        self.cycle(l + 1);
+        self.cycle(fine, l + 1);
         let level = &self.levels[l];
+        let matrix = if l == 0 { fine } else { &level.matrix };
         let coarse_x = &self.work[l + 1].1;
         x.par_iter_mut()
             .zip(level.aggregate.par_iter())
             .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]);
-        Self::smooth(level, &b, &mut x, &mut residual, SWEEPS);
+        Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
         let _ = &mut b;
         self.work[l] = (b, x, residual);
     }

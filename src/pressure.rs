@@ -18,6 +18,7 @@
 //! flat interface is in discrete balance to round-off.
 
 use crate::boundary::fill_pressure_offsets;
+use crate::interface::PairFractions;
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
@@ -71,7 +72,7 @@ impl PressureSolver {
         cloud: &mut PointCloud,
         boundary: &[BoundaryPoint],
         velocity: &[Vector],
-        fraction: &[Real],
+        fraction: &PairFractions,
         body: Vector,
         dt: Real,
         numerics: &Numerics,
@@ -164,7 +165,7 @@ impl PressureSolver {
         cloud: &PointCloud,
         boundary: &[BoundaryPoint],
         velocity: &[Vector],
-        fraction: &[Real],
+        fraction: &PairFractions,
         dt: Real,
         mean: InterfaceMean,
     ) {
@@ -210,7 +211,7 @@ impl PressureSolver {
                             mean,
                             rho_i,
                             density_of(cloud, boundary, j),
-                            fraction[start + k],
+                            fraction.get(i, k),
                         );
                     d += c;
                     if j < n {
@@ -257,7 +258,7 @@ impl PressureSolver {
         boundary: &[BoundaryPoint],
         dt: Real,
         mean: InterfaceMean,
-        fraction: &[Real],
+        fraction: &PairFractions,
         velocity: &mut [Vector],
     ) {
         let offsets = &self.boundary_offset;
@@ -280,20 +281,22 @@ pub fn pressure_acceleration(
     boundary: &[BoundaryPoint],
     boundary_offset: &[Real],
     mean: InterfaceMean,
-    fraction: &[Real],
+    fraction: &PairFractions,
     i: usize,
 ) -> Vector {
     let n = cloud.len();
     let p_i = cloud.pressure[i];
     let rho_i = cloud.density[i];
+    let start = neighbours.offsets[i] as usize;
     operators.pair_gradient_at(neighbours, i, |pair, j| {
         if j < n {
             (cloud.pressure[j] - p_i)
-                * inverse_density_mean(mean, rho_i, cloud.density[j], fraction[pair])
+                * inverse_density_mean(mean, rho_i, cloud.density[j], fraction.get(i, pair - start))
         } else {
             let s = boundary[j - n].source as usize;
             let p_b = cloud.pressure[s] + boundary_offset[j - n];
-            (p_b - p_i) * inverse_density_mean(mean, rho_i, cloud.density[s], fraction[pair])
+            (p_b - p_i)
+                * inverse_density_mean(mean, rho_i, cloud.density[s], fraction.get(i, pair - start))
         }
     })
 }

@@ -1,6 +1,7 @@
 //! The viscous term (1/ρ)∇·(μ∇u) of the prediction, with Eq. 6 for ∇·(μ∇u).
 
 use crate::boundary::velocity_map;
+use crate::interface::PairFractions;
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Matrix, Real, Vector, DIM};
 use crate::neighbours::Neighbours;
@@ -31,14 +32,20 @@ pub fn explicit_acceleration(
     boundary: &[BoundaryPoint],
     velocity: &[Vector],
     mean: InterfaceMean,
-    fraction: &[Real],
+    fraction: &PairFractions,
     out: &mut [Vector],
 ) {
     out.par_iter_mut().enumerate().for_each(|(i, acc)| {
         let mu_i = cloud.viscosity[i];
         let ui = velocity[i];
+        let start = neighbours.offsets[i] as usize;
         let lap = operators.pair_laplacian_at(neighbours, i, Vector::zeros(), |pair, j| {
-            (velocity[j] - ui) * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[pair])
+            (velocity[j] - ui)
+                * mean.pair(
+                    mu_i,
+                    viscosity_of(cloud, boundary, j),
+                    fraction.get(i, pair - start),
+                )
         });
         *acc = lap / cloud.density[i];
     });
@@ -80,7 +87,7 @@ impl ImplicitViscosity {
         walls: &Walls,
         boundary: &[BoundaryPoint],
         mean: InterfaceMean,
-        fraction: &[Real],
+        fraction: &PairFractions,
         body: Vector,
         dt: Real,
         tolerance: Real,
@@ -123,6 +130,8 @@ impl ImplicitViscosity {
                 u[axis] = *c;
             }
         }
+        // Release the matrix: the pressure solve that follows needs the memory more.
+        self.matrix = CsrMatrix::default();
         total
     }
 
@@ -135,7 +144,7 @@ impl ImplicitViscosity {
         cloud: &PointCloud,
         boundary: &[BoundaryPoint],
         mean: InterfaceMean,
-        fraction: &[Real],
+        fraction: &PairFractions,
         body: Vector,
         dt: Real,
         axis: usize,
@@ -172,7 +181,7 @@ impl ImplicitViscosity {
                     let j = j as usize;
                     let c = factor
                         * operators.laplacian_weight[start + k]
-                        * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction[start + k]);
+                        * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction.get(i, k));
                     d += c;
                     if j < n {
                         cols[k + 1] = j as u32;
