@@ -6,7 +6,8 @@
 //! largest), the coarse matrix is the Galerkin product PᵀAP with the
 //! piecewise-constant P of the aggregates, and the cycle smooths with damped
 //! Jacobi, which parallelises. The coarse correction of plain aggregation is
-//! too short; it is scaled by `OVER_CORRECTION`.
+//! too short; it is scaled by `OVER_CORRECTION`. Coarse levels are visited
+//! twice per visit of the level above (a W-cycle below the finest level).
 
 use crate::linear_solver::CsrMatrix;
 use crate::math::Real;
@@ -20,6 +21,8 @@ pub const JACOBI_DAMPING: Real = 0.7;
 pub const OVER_CORRECTION: Real = 1.6;
 /// Smoothing sweeps before and after the coarse correction.
 pub const SWEEPS: usize = 1;
+/// Visits of each coarse level per visit of the one above (2: W-cycle).
+pub const CYCLE_INDEX: usize = 1;
 /// Levels stop coarsening below this many unknowns.
 pub const COARSEST: usize = 300;
 
@@ -240,21 +243,28 @@ impl Multigrid {
             return;
         }
         Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
-        matrix.multiply(&x, &mut residual);
-        {
-            let coarse_b = &mut self.work[l + 1].0;
-            coarse_b.iter_mut().for_each(|v| *v = 0.0);
-            for i in 0..b.len() {
-                coarse_b[level.aggregate[i] as usize] += b[i] - residual[i];
+        // A V-cycle on the finest level, W-cycles below it.
+        let visits = if l == 0 { 1 } else { CYCLE_INDEX };
+        for _ in 0..visits {
+            let level = &self.levels[l];
+            let matrix = if l == 0 { fine } else { &level.matrix };
+            matrix.multiply(&x, &mut residual);
+            {
+                let coarse_b = &mut self.work[l + 1].0;
+                coarse_b.iter_mut().for_each(|v| *v = 0.0);
+                for i in 0..b.len() {
+                    coarse_b[level.aggregate[i] as usize] += b[i] - residual[i];
+                }
             }
+            self.cycle(fine, l + 1);
+            let level = &self.levels[l];
+            let coarse_x = &self.work[l + 1].1;
+            x.par_iter_mut()
+                .zip(level.aggregate.par_iter())
+                .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]);
         }
-        self.cycle(fine, l + 1);
         let level = &self.levels[l];
         let matrix = if l == 0 { fine } else { &level.matrix };
-        let coarse_x = &self.work[l + 1].1;
-        x.par_iter_mut()
-            .zip(level.aggregate.par_iter())
-            .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]);
         Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
         let _ = &mut b;
         self.work[l] = (b, x, residual);
