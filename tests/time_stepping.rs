@@ -4,7 +4,11 @@
 mod common;
 
 fn scene() -> mpldd::scene::Scene {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/falling_blob.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cases/falling_blob.toml"
+    ))
+    .unwrap();
     let mut scene = common::scene(&text);
     scene.set("numerics.particle_spacing", "0.05").unwrap();
     scene
@@ -40,7 +44,10 @@ fn intermediate_stops_only_shorten_steps() {
         .zip(&many.cloud.position)
         .map(|(a, b)| (a - b).norm())
         .fold(0.0, f64::max);
-    println!("{} and {} steps; largest difference in position {worst:.3e} m", one.steps, many.steps);
+    println!(
+        "{} and {} steps; largest difference in position {worst:.3e} m",
+        one.steps, many.steps
+    );
     assert!(many.steps >= one.steps);
     assert!(worst < 0.05 * 0.05, "positions differ by {worst} m");
 }
