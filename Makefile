@@ -10,7 +10,7 @@ build:
 
 ## Everything that must pass: the Rust tests in release mode (physics at coarse resolution).
 test: lint
-	$(CARGO) test --release
+	$(CARGO) test --release --lib --bins --tests
 
 ## The main job (for now the command-line tool; the FMU issue moves it to FMPy):
 ## run the default scene and write its observables to out/.

@@ -22,6 +22,48 @@ impl CsrMatrix {
         self.offsets.len().saturating_sub(1)
     }
 
+    /// Rebuilds the matrix with one row per query point of `neighbours`, each
+    /// row holding the diagonal first and then one entry per neighbour, and
+    /// fills the rows in parallel: `fill(i, columns, values)` writes row i
+    /// and returns its right-hand side, stored in `rhs`. The diagonal (for
+    /// preconditioners) is the sum of the row's entries in column i.
+    pub fn fill_neighbour_rows(
+        &mut self,
+        neighbours: &crate::neighbours::Neighbours,
+        rhs: &mut Vec<Real>,
+        fill: impl Fn(usize, &mut [u32], &mut [Real]) -> Real + Sync,
+    ) {
+        let n = neighbours.len();
+        self.offsets.clear();
+        self.offsets.push(0);
+        for i in 0..n {
+            let len = self.offsets[i] + neighbours.of(i).len() as u32 + 1;
+            self.offsets.push(len);
+        }
+        let nnz = *self.offsets.last().unwrap() as usize;
+        self.columns.resize(nnz, 0);
+        self.values.resize(nnz, 0.0);
+        self.diagonal.resize(n, 0.0);
+        rhs.resize(n, 0.0);
+        let col_rows = crate::operators::rows_mut(&mut self.columns, &self.offsets);
+        let val_rows = crate::operators::rows_mut(&mut self.values, &self.offsets);
+        col_rows
+            .into_par_iter()
+            .zip(val_rows)
+            .zip(self.diagonal.par_iter_mut())
+            .zip(rhs.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (((cols, vals), diag), b))| {
+                *b = fill(i, cols, vals);
+                *diag = cols
+                    .iter()
+                    .zip(vals.iter())
+                    .filter(|(c, _)| **c as usize == i)
+                    .map(|(_, v)| v)
+                    .sum();
+            });
+    }
+
     /// y = A x.
     pub fn multiply(&self, x: &[Real], y: &mut [Real]) {
         y.par_iter_mut()

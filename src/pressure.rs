@@ -22,7 +22,7 @@ use crate::interface::PairFractions;
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
-use crate::operators::{rows_mut, Operators};
+use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::settings::{InterfaceMean, Numerics};
 use crate::walls::BoundaryPoint;
@@ -171,27 +171,8 @@ impl PressureSolver {
     ) {
         let n = cloud.len();
         let offsets = &self.boundary_offset;
-        let m = &mut self.matrix;
-        m.offsets.clear();
-        m.offsets.push(0);
-        for i in 0..n {
-            let len = m.offsets[i] + neighbours.of(i).len() as u32 + 1;
-            m.offsets.push(len);
-        }
-        let nnz = *m.offsets.last().unwrap() as usize;
-        m.columns.resize(nnz, 0);
-        m.values.resize(nnz, 0.0);
-        m.diagonal.resize(n, 0.0);
-        self.rhs.resize(n, 0.0);
-        let col_rows = rows_mut(&mut m.columns, &m.offsets);
-        let val_rows = rows_mut(&mut m.values, &m.offsets);
-        col_rows
-            .into_par_iter()
-            .zip(val_rows)
-            .zip(m.diagonal.par_iter_mut())
-            .zip(self.rhs.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (((cols, vals), diag), rhs))| {
+        self.matrix
+            .fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
                 let start = neighbours.offsets[i] as usize;
                 let rho_i = cloud.density[i];
                 let scale = operators.laplacian_scale[i];
@@ -223,14 +204,7 @@ impl PressureSolver {
                     vals[k + 1] = -c;
                 }
                 vals[0] = d;
-                let mut true_diag = 0.0;
-                for (c, v) in cols.iter().zip(vals.iter()) {
-                    if *c as usize == i {
-                        true_diag += v;
-                    }
-                }
-                *diag = true_diag;
-                *rhs = b;
+                b
             });
         // Fix the pressure level, which closed and periodic boxes leave free,
         // by a weak pull of every row towards the previous pressure:
@@ -239,6 +213,7 @@ impl PressureSolver {
         // is spread over all rows. Pinning one point instead drops that
         // point's mass balance; its neighbourhood then compresses without
         // bound (measured in the Taylor–Green vortex).
+        let m = &mut self.matrix;
         let mean_diagonal = m.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n.max(1) as Real;
         let pull = LEVEL_PULL * mean_diagonal;
         for i in 0..n {

@@ -150,27 +150,8 @@ impl ImplicitViscosity {
         axis: usize,
     ) {
         let n = cloud.len();
-        let m = &mut self.matrix;
-        m.offsets.clear();
-        m.offsets.push(0);
-        for i in 0..n {
-            let len = m.offsets[i] + neighbours.of(i).len() as u32 + 1;
-            m.offsets.push(len);
-        }
-        let nnz = *m.offsets.last().unwrap() as usize;
-        m.columns.resize(nnz, 0);
-        m.values.resize(nnz, 0.0);
-        m.diagonal.resize(n, 0.0);
-        self.rhs.resize(n, 0.0);
-        let col_rows = crate::operators::rows_mut(&mut m.columns, &m.offsets);
-        let val_rows = crate::operators::rows_mut(&mut m.values, &m.offsets);
-        col_rows
-            .into_par_iter()
-            .zip(val_rows)
-            .zip(m.diagonal.par_iter_mut())
-            .zip(self.rhs.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (((cols, vals), diag), rhs))| {
+        self.matrix
+            .fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
                 let factor = dt / cloud.density[i] * operators.laplacian_scale[i];
                 let start = neighbours.offsets[i] as usize;
                 let mu_i = cloud.viscosity[i];
@@ -200,14 +181,7 @@ impl ImplicitViscosity {
                     }
                 }
                 vals[0] = d;
-                let mut true_diag = 0.0;
-                for (c, v) in cols.iter().zip(vals.iter()) {
-                    if *c as usize == i {
-                        true_diag += v;
-                    }
-                }
-                *diag = true_diag;
-                *rhs = b;
+                b
             });
     }
 }
