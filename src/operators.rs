@@ -107,22 +107,70 @@ pub enum LaplacianKind {
     Corrected,
 }
 
-/// Number of basis terms (and constraints) of the corrected Laplacian.
-const CORRECTED_TERMS: usize = DIM + DIM * (DIM + 1) / 2;
+/// Number of second-order moments (x_a and x_a x_b, a ≤ b), and of the basis
+/// terms of the moment-matched Laplacian weights.
+const QUADRATIC_TERMS: usize = DIM + DIM * (DIM + 1) / 2;
 
-/// The corrected Laplacian weights of [`LaplacianKind::Corrected`], scaled so
-/// that Σ_j c_ij (f_j − f_i) is the Laplacian. False when the system is singular.
+type QuadraticColumn = nalgebra::SVector<Real, QUADRATIC_TERMS>;
+
+/// The moments a Laplacian's weights must reproduce: x_a (→ 0) and x_a x_b, a ≤ b (→ 2δ_ab).
+fn quadratic_moments(x: &Vector) -> QuadraticColumn {
+    let mut m = QuadraticColumn::zeros();
+    let mut k = 0;
+    for a in 0..DIM {
+        m[k] = x[a];
+        k += 1;
+    }
+    for a in 0..DIM {
+        for b in a..DIM {
+            m[k] = x[a] * x[b];
+            k += 1;
+        }
+    }
+    m
+}
+
+/// Weights c_ij = W_ij basis(x_ij)·α such that Σ_j c_ij m(x_ij) = (0, 2δ_ab) for
+/// the moments m of [`quadratic_moments`]: Σ_j c_ij (f_j − f_i) is then the
+/// Laplacian of every quadratic f. Written to `out`; false when singular.
+fn moment_matched_weights(
+    separation: &[Vector],
+    weight: &[Real],
+    basis: impl Fn(&Vector) -> QuadraticColumn,
+    out: &mut [Real],
+) -> bool {
+    let mut system = nalgebra::SMatrix::<Real, QUADRATIC_TERMS, QUADRATIC_TERMS>::zeros();
+    for (x, &w) in separation.iter().zip(weight) {
+        system += w * quadratic_moments(x) * basis(x).transpose();
+    }
+    let mut target = QuadraticColumn::zeros();
+    let mut k = DIM;
+    for a in 0..DIM {
+        for b in a..DIM {
+            if a == b {
+                target[k] = 2.0;
+            }
+            k += 1;
+        }
+    }
+    let Some(alpha) = system.lu().solve(&target) else {
+        return false;
+    };
+    for ((x, &w), c) in separation.iter().zip(weight).zip(out.iter_mut()) {
+        *c = w * basis(x).dot(&alpha);
+    }
+    out.iter().all(|c| c.is_finite())
+}
+
+/// The corrected Laplacian weights of [`LaplacianKind::Corrected`]: basis 1,
+/// x_a and the traceless quadratics x_a x_b (a < b), x_a² − x_d² (a < d).
 pub fn corrected_laplacian_weights(
     separation: &[Vector],
     weight: &[Real],
     out: &mut [Real],
 ) -> bool {
-    type Square = nalgebra::SMatrix<Real, CORRECTED_TERMS, CORRECTED_TERMS>;
-    type Column = nalgebra::SVector<Real, CORRECTED_TERMS>;
-    // Basis of the weight polynomial: 1, x_a, and the traceless quadratics
-    // x_a x_b (a < b), x_a² − x_d² (a < d).
     let basis = |x: &Vector| {
-        let mut p = Column::zeros();
+        let mut p = QuadraticColumn::zeros();
         let mut k = 0;
         p[k] = 1.0;
         k += 1;
@@ -142,92 +190,17 @@ pub fn corrected_laplacian_weights(
         }
         p
     };
-    // Moments the weights must reproduce: x_a (→ 0) and x_a x_b, a ≤ b (→ 2δ_ab).
-    let moments = |x: &Vector| {
-        let mut m = Column::zeros();
-        let mut k = 0;
-        for a in 0..DIM {
-            m[k] = x[a];
-            k += 1;
-        }
-        for a in 0..DIM {
-            for b in a..DIM {
-                m[k] = x[a] * x[b];
-                k += 1;
-            }
-        }
-        m
-    };
-    let mut system = Square::zeros();
-    for (x, &w) in separation.iter().zip(weight) {
-        system += w * moments(x) * basis(x).transpose();
-    }
-    let mut target = Column::zeros();
-    let mut k = DIM;
-    for a in 0..DIM {
-        for b in a..DIM {
-            if a == b {
-                target[k] = 2.0;
-            }
-            k += 1;
-        }
-    }
-    let Some(alpha) = system.lu().solve(&target) else {
-        return false;
-    };
-    for ((x, &w), c) in separation.iter().zip(weight).zip(out.iter_mut()) {
-        *c = w * basis(x).dot(&alpha);
-    }
-    out.iter().all(|c| c.is_finite())
+    moment_matched_weights(separation, weight, basis, out)
 }
 
-/// Weights c_ij = W_ij p(x_ij)·α with p = (x, x⊗x) such that Σ_j c_ij (f_j − f_i)
-/// is the Laplacian of every quadratic f (a second-order least-squares
-/// Laplacian). Written to `out`; false when the moment matrix is singular.
+/// Second-order least-squares Laplacian weights, c_ij = W_ij m(x_ij)·α with the
+/// moments themselves as basis: the fallback where Eq. 6 degenerates.
 pub fn least_squares_laplacian_weights(
     separation: &[Vector],
     weight: &[Real],
     out: &mut [Real],
 ) -> bool {
-    let terms = DIM + DIM * (DIM + 1) / 2;
-    let basis = |x: &Vector| {
-        let mut p = nalgebra::DVector::<Real>::zeros(terms);
-        let mut k = 0;
-        for a in 0..DIM {
-            p[k] = x[a];
-            k += 1;
-        }
-        for a in 0..DIM {
-            for b in a..DIM {
-                p[k] = x[a] * x[b];
-                k += 1;
-            }
-        }
-        p
-    };
-    let mut moment = nalgebra::DMatrix::<Real>::zeros(terms, terms);
-    for (x, &w) in separation.iter().zip(weight) {
-        let p = basis(x);
-        moment += w * &p * p.transpose();
-    }
-    // Target: Σ c p = (0, …, 0, 2 on the diagonal quadratic terms).
-    let mut target = nalgebra::DVector::<Real>::zeros(terms);
-    let mut k = DIM;
-    for a in 0..DIM {
-        for b in a..DIM {
-            if a == b {
-                target[k] = 2.0;
-            }
-            k += 1;
-        }
-    }
-    let Some(alpha) = moment.lu().solve(&target) else {
-        return false;
-    };
-    for ((x, &w), c) in separation.iter().zip(weight).zip(out.iter_mut()) {
-        *c = w * basis(x).dot(&alpha);
-    }
-    out.iter().all(|c| c.is_finite())
+    moment_matched_weights(separation, weight, quadratic_moments, out)
 }
 
 impl Operators {

@@ -764,6 +764,26 @@ pub(crate) mod tests {
     }
 
     /// Reusing one search object on different inputs gives fresh, correct results.
+    /// Each periodic option on a lattice of 10⁴ points jittered by ±0.2 h.
+    pub(crate) fn jittered_lattice<S: NeighbourSearch + Default>(seed: u64) {
+        let mut rng = rng(seed);
+        let h = 1.0 / side(10_000) as Real;
+        let pts: Vec<Vector> = lattice([side(10_000); DIM], h, Vector::zeros(), true)
+            .into_iter()
+            .map(|x| x + Vector::from_fn(|_, _| rng.gen_range(-0.2 * h..0.2 * h)))
+            .collect();
+        let max = Vector::from_element(1.0);
+        for periodic in periodic_options() {
+            check(
+                &mut S::default(),
+                &pts,
+                pts.len(),
+                &domain(Vector::zeros(), max, periodic),
+                3.0 * h,
+            );
+        }
+    }
+
     pub(crate) fn reuse<S: NeighbourSearch + Default>() {
         let unit = Vector::from_element(1.0);
         let zero = Vector::zeros();
@@ -851,22 +871,7 @@ pub(crate) mod tests {
 
     #[test]
     fn cell_list_jittered_lattice() {
-        let mut rng = rng(10);
-        let h = 1.0 / side(10_000) as Real;
-        let pts: Vec<Vector> = lattice([side(10_000); DIM], h, Vector::zeros(), true)
-            .into_iter()
-            .map(|x| x + Vector::from_fn(|_, _| rng.gen_range(-0.2 * h..0.2 * h)))
-            .collect();
-        let max = Vector::from_element(1.0);
-        for periodic in periodic_options() {
-            check(
-                &mut CellList::default(),
-                &pts,
-                pts.len(),
-                &domain(Vector::zeros(), max, periodic),
-                3.0 * h,
-            );
-        }
+        jittered_lattice::<CellList>(10);
     }
 
     #[test]

@@ -225,9 +225,8 @@ impl NeighbourSearch for KdTree {
 mod tests {
     use super::*;
     use crate::neighbours::cell_list::tests::{
-        check, domain, lattice, periodic_options, reuse, rng, side, suite, thread_count_independent,
+        jittered_lattice, reuse, suite, thread_count_independent,
     };
-    use rand::Rng;
 
     #[test]
     fn kd_tree_matches_brute_force() {
@@ -246,22 +245,7 @@ mod tests {
 
     #[test]
     fn kd_tree_jittered_lattice() {
-        let mut rng = rng(11);
-        let h = 1.0 / side(10_000) as Real;
-        let pts: Vec<Vector> = lattice([side(10_000); DIM], h, Vector::zeros(), true)
-            .into_iter()
-            .map(|x| x + Vector::from_fn(|_, _| rng.gen_range(-0.2 * h..0.2 * h)))
-            .collect();
-        let max = Vector::from_element(1.0);
-        for periodic in periodic_options() {
-            check(
-                &mut KdTree::default(),
-                &pts,
-                pts.len(),
-                &domain(Vector::zeros(), max, periodic),
-                3.0 * h,
-            );
-        }
+        jittered_lattice::<KdTree>(11);
     }
 
     #[test]
