@@ -35,7 +35,8 @@ pub const LEVEL_PULL: Real = 1e-8;
 /// Assembles and solves the pressure equation; keeps its storage between steps.
 #[derive(Default)]
 pub struct PressureSolver {
-    matrix: CsrMatrix,
+    /// The assembled matrix (a buffer the simulation lends to each solve in turn).
+    pub(crate) matrix: CsrMatrix,
     rhs: Vec<Real>,
     solution: Vec<Real>,
     /// q_b of each boundary point this step (p_b = p_s + q_b), Pa.

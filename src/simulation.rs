@@ -185,6 +185,8 @@ struct Workspace {
     acceleration: Vec<Vector>,
     predicted: Vec<Vector>,
     shift: Vec<Vector>,
+    /// The one sparse-matrix buffer, lent to the viscous and the pressure solve in turn.
+    matrix: crate::linear_solver::CsrMatrix,
 }
 
 /// A two-phase flow run.
@@ -381,6 +383,7 @@ impl Simulation {
                     .for_each(|((ustar, u), acc)| *ustar = u + dt * (acc + body));
             }
             ViscosityScheme::Implicit => {
+                std::mem::swap(&mut w.matrix, &mut self.implicit_viscosity.matrix);
                 let report = self.implicit_viscosity.solve(
                     &w.operators,
                     &w.neighbours,
@@ -395,6 +398,7 @@ impl Simulation {
                     self.numerics.ppe_max_iterations,
                     &mut w.predicted,
                 );
+                std::mem::swap(&mut w.matrix, &mut self.implicit_viscosity.matrix);
                 viscous_iterations = report.iterations;
                 if !report.converged {
                     return Err(SolverError::ViscosityNotConverged {
@@ -417,6 +421,7 @@ impl Simulation {
             dt,
             &mut w.all_velocity,
         );
+        std::mem::swap(&mut w.matrix, &mut self.pressure.matrix);
         let solve = self.pressure.solve(
             &w.operators,
             &w.neighbours,
@@ -428,6 +433,7 @@ impl Simulation {
             dt,
             &self.numerics,
         );
+        std::mem::swap(&mut w.matrix, &mut self.pressure.matrix);
         if !solve.converged {
             return Err(SolverError::PressureNotConverged {
                 time: start_time,

@@ -53,7 +53,8 @@ pub fn explicit_acceleration(
 
 /// Backward-Euler viscosity: (I − Δt/ρ ∇·(μ∇))u* = uⁿ + Δt (g + a), one solve per component.
 pub struct ImplicitViscosity {
-    matrix: CsrMatrix,
+    /// The assembled matrix (a buffer the simulation lends to each solve in turn).
+    pub(crate) matrix: CsrMatrix,
     rhs: Vec<Real>,
     component: Vec<Real>,
     solver: BiCgStab,
@@ -130,8 +131,6 @@ impl ImplicitViscosity {
                 u[axis] = *c;
             }
         }
-        // Release the matrix: the pressure solve that follows needs the memory more.
-        self.matrix = CsrMatrix::default();
         total
     }
 
