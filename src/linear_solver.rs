@@ -301,6 +301,15 @@ fn dot(a: &[Real], b: &[Real]) -> Real {
 }
 
 impl BiCgStab {
+    /// Frees the work vectors and the preconditioner's storage (they are
+    /// rebuilt by the next solve), so that solves taken in turn do not hold
+    /// their memory at the same time.
+    pub fn release(&mut self) {
+        let kind = self.preconditioner.kind;
+        *self = BiCgStab::default();
+        self.preconditioner.kind = kind;
+    }
+
     /// Solves A x = b from the initial guess in `x`, to ‖b − Ax‖ ≤ tolerance·‖b‖
     /// (or ≤ tolerance·`scale` when b is zero), with a Jacobi preconditioner.
     pub fn solve(

@@ -139,6 +139,7 @@ impl PressureSolver {
                 ..second
             };
         }
+        self.solver.release();
         if report.converged {
             // The pull holds the level only weakly against the discrete
             // system's incompatibility: keep the mean pressure where it was.

@@ -131,6 +131,7 @@ impl ImplicitViscosity {
                 u[axis] = *c;
             }
         }
+        self.solver.release();
         total
     }
 
