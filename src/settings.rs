@@ -55,7 +55,8 @@ pub struct Numerics {
     pub particle_spacing: Real,
     /// Support radius over spacing, r_s/δr.
     pub support_factor: Real,
-    /// Relative residual at which the pressure solve stops.
+    /// Relative residual at which the pressure solve stops (and the implicit
+    /// viscous solve, when it is used).
     pub ppe_tolerance: Real,
     /// Iteration cap of the pressure solve.
     pub ppe_max_iterations: usize,

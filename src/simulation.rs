@@ -394,7 +394,7 @@ impl Simulation {
                     &w.interface.fraction,
                     body,
                     dt,
-                    self.numerics.ppe_tolerance.min(1e-8),
+                    self.numerics.ppe_tolerance,
                     self.numerics.ppe_max_iterations,
                     &mut w.predicted,
                 );

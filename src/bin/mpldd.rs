@@ -104,20 +104,23 @@ fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
     }
     let mut total = mpldd::simulation::StageTimings::default();
     let mut iterations = 0usize;
+    let mut viscous_iterations = 0usize;
     let started = Instant::now();
     for _ in 0..steps.max(1) {
         let report = sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
         total.accumulate(&report.timings);
         iterations += report.ppe_iterations;
+        viscous_iterations += report.viscous_iterations;
     }
     let wall = started.elapsed().as_secs_f64();
     let memory = peak_memory().map(|m| (m - before).max(0.0) / n as f64);
     let steps = steps.max(1);
     println!(
-        "{}: {n} points, {} boundary points, {steps} steps, {:.1} PPE iterations per step",
+        "{}: {n} points, {} boundary points, {steps} steps, {:.1} PPE iterations per step, {:.1} viscous iterations per step",
         scene.name,
         sim.last_step.boundary_points,
-        iterations as f64 / steps as f64
+        iterations as f64 / steps as f64,
+        viscous_iterations as f64 / steps as f64
     );
     println!(
         "{:.3e} point-steps/s ({:.2} ms per step), threads {}",
