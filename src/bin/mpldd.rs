@@ -2,7 +2,11 @@
 //!
 //! ```text
 //! mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
+//! mpldd profile <scene.toml> [--steps N] [--set name=value]...
 //! ```
+//!
+//! `profile` takes five warm-up steps, then `N` steps (20 by default), and
+//! prints point-steps per second, peak memory per point and each stage's share.
 
 use mpldd::observables::{Observables, NAMES};
 use mpldd::scene::Scene;
@@ -12,7 +16,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 const USAGE: &str =
-    "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]";
+    "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
+       mpldd profile <scene.toml> [--steps N] [--set name=value]...";
 
 struct RunArgs {
     profile: bool,
