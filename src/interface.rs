@@ -16,7 +16,6 @@
 //! by the phase indicator's gradient ∇χ (Eq. 5). A pair's crossing fraction comes from the signed distances of
 //! both ends to the plane of the interface point nearest to i.
 
-use crate::domain::Domain;
 use crate::math::{Matrix, Real, Vector, DIM};
 use crate::neighbours::Neighbours;
 use crate::operators::Operators;
@@ -82,7 +81,6 @@ impl InterfaceGeometry {
         neighbours: &Neighbours,
         cloud: &PointCloud,
         boundary: &[BoundaryPoint],
-        _domain: &Domain,
         spacing: Real,
     ) {
         let n = cloud.len();

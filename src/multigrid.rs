@@ -6,8 +6,8 @@
 //! largest), the coarse matrix is the Galerkin product PᵀAP with the
 //! piecewise-constant P of the aggregates, and the cycle smooths with damped
 //! Jacobi, which parallelises. The coarse correction of plain aggregation is
-//! too short; it is scaled by `OVER_CORRECTION`. Coarse levels are visited
-//! twice per visit of the level above (a W-cycle below the finest level).
+//! too short; it is scaled by `OVER_CORRECTION`. The cycle is a V-cycle
+//! (`CYCLE_INDEX` = 2 gives W-cycles below the finest level: measured no faster).
 
 use crate::linear_solver::CsrMatrix;
 use crate::math::Real;
@@ -233,7 +233,7 @@ impl Multigrid {
 
     fn cycle(&mut self, fine: &CsrMatrix, l: usize) {
         let last = l + 1 == self.levels.len();
-        let (mut b, mut x, mut residual) = std::mem::take(&mut self.work[l]);
+        let (b, mut x, mut residual) = std::mem::take(&mut self.work[l]);
         x.iter_mut().for_each(|v| *v = 0.0);
         let level = &self.levels[l];
         let matrix = if l == 0 { fine } else { &level.matrix };
@@ -243,7 +243,8 @@ impl Multigrid {
             return;
         }
         Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
-        // A V-cycle on the finest level, W-cycles below it.
+        // The level below is visited once from the finest level and
+        // CYCLE_INDEX times from coarser ones (1: a V-cycle).
         let visits = if l == 0 { 1 } else { CYCLE_INDEX };
         for _ in 0..visits {
             let level = &self.levels[l];
@@ -266,7 +267,6 @@ impl Multigrid {
         let level = &self.levels[l];
         let matrix = if l == 0 { fine } else { &level.matrix };
         Self::smooth(matrix, level, &b, &mut x, &mut residual, SWEEPS);
-        let _ = &mut b;
         self.work[l] = (b, x, residual);
     }
 }

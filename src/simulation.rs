@@ -337,7 +337,6 @@ impl Simulation {
             &w.neighbours,
             &self.cloud,
             &w.boundary,
-            &self.domain,
             spacing,
         );
 
