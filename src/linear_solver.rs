@@ -292,12 +292,18 @@ pub struct BiCgStab {
     pub preconditioner: Preconditioner,
 }
 
+/// Chunk length of the dot product's partial sums.
+const DOT_CHUNK: usize = 4096;
+
+/// a·b, summed in fixed chunks and then in chunk order, so the result is the
+/// same bit for bit whatever the number of threads and however rayon splits.
 fn dot(a: &[Real], b: &[Real]) -> Real {
-    a.par_iter()
-        .zip(b.par_iter())
-        .with_min_len(1024)
-        .map(|(x, y)| x * y)
-        .sum()
+    let partials: Vec<Real> = a
+        .par_chunks(DOT_CHUNK)
+        .zip(b.par_chunks(DOT_CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(x, y)| x * y).sum::<Real>())
+        .collect();
+    partials.iter().sum()
 }
 
 impl BiCgStab {
