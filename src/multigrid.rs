@@ -3,11 +3,13 @@
 //!
 //! Each level groups strongly coupled unknowns into aggregates (greedy, on
 //! the graph of the off-diagonal entries at least `STRENGTH` of the row's
-//! largest), the coarse matrix is the Galerkin product PᵀAP with the
-//! piecewise-constant P of the aggregates, and the cycle smooths with damped
-//! Jacobi, which parallelises. The coarse correction of plain aggregation is
-//! too short; it is scaled by `OVER_CORRECTION`. The cycle is a V-cycle
-//! (`CYCLE_INDEX` = 2 gives W-cycles below the finest level: measured no faster).
+//! largest). The prolongation is the piecewise-constant P of the aggregates
+//! smoothed by one damped-Jacobi step, P = (I − ωD⁻¹A)P_tent (smoothed
+//! aggregation; `SMOOTHED`), the coarse matrix the Galerkin product PᵀAP, and
+//! the cycle smooths with damped Jacobi, which parallelises. Without the
+//! smoothing (plain aggregation) the coarse correction is too short and is
+//! scaled by `OVER_CORRECTION`. The cycle is a V-cycle (`CYCLE_INDEX` = 2 gives
+//! W-cycles below the finest level: measured no faster).
 
 use crate::linear_solver::CsrMatrix;
 use crate::math::Real;
@@ -32,6 +34,107 @@ struct Level {
     inverse_diagonal: Vec<Real>,
     /// Aggregate (coarse unknown) of each unknown of this level.
     aggregate: Vec<u32>,
+    /// Smoothed prolongation P (rows of this level, columns of the next),
+    /// when smoothed aggregation is on; restriction is Pᵀ.
+    prolongation: Option<CsrMatrix>,
+}
+
+/// Whether the prolongation is smoothed by one damped-Jacobi step.
+pub const SMOOTHED: bool = true;
+/// Damping of the prolongation smoothing.
+pub const PROLONGATION_DAMPING: Real = 2.0 / 3.0;
+
+/// P = (I − ω D⁻¹A) P_tent for the tentative P of the aggregates.
+fn smoothed_prolongation(a: &CsrMatrix, agg: &[u32], inverse_diagonal: &[Real]) -> CsrMatrix {
+    let n = a.rows();
+    let rows: Vec<Vec<(u32, Real)>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let scale = PROLONGATION_DAMPING * inverse_diagonal[i];
+            let mut row: Vec<(u32, Real)> =
+                Vec::with_capacity(a.offsets[i + 1] as usize - a.offsets[i] as usize + 1);
+            row.push((agg[i], 1.0));
+            for k in a.offsets[i] as usize..a.offsets[i + 1] as usize {
+                row.push((agg[a.columns[k] as usize], -scale * a.values[k]));
+            }
+            row.sort_unstable_by_key(|e| e.0);
+            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len());
+            for (c, v) in row {
+                match out.last_mut() {
+                    Some(last) if last.0 == c => last.1 += v,
+                    _ => out.push((c, v)),
+                }
+            }
+            out
+        })
+        .collect();
+    from_rows(rows)
+}
+
+/// Transpose of `m` (whose columns number `columns`).
+fn transpose(m: &CsrMatrix, columns: usize) -> CsrMatrix {
+    let mut counts = vec![0u32; columns + 1];
+    for &c in &m.columns {
+        counts[c as usize + 1] += 1;
+    }
+    for k in 0..columns {
+        counts[k + 1] += counts[k];
+    }
+    let mut t = CsrMatrix {
+        offsets: counts.clone(),
+        columns: vec![0; m.columns.len()],
+        values: vec![0.0; m.values.len()],
+        diagonal: vec![0.0; columns],
+    };
+    let mut next = counts;
+    for i in 0..m.rows() {
+        for k in m.offsets[i] as usize..m.offsets[i + 1] as usize {
+            let c = m.columns[k] as usize;
+            let at = next[c] as usize;
+            t.columns[at] = i as u32;
+            t.values[at] = m.values[k];
+            next[c] += 1;
+        }
+    }
+    t
+}
+
+/// The coarse matrix RAP (R = Pᵀ given as rows over fine unknowns), coarse row
+/// by coarse row with a dense accumulator, without forming AP.
+fn galerkin_product(r: &CsrMatrix, a: &CsrMatrix, p: &CsrMatrix, columns: usize) -> CsrMatrix {
+    let rows: Vec<Vec<(u32, Real)>> = (0..r.rows())
+        .into_par_iter()
+        .map_init(
+            || (vec![0.0; columns], vec![false; columns], Vec::<u32>::new()),
+            |(acc, seen, touched), coarse_row| {
+                for q in r.offsets[coarse_row] as usize..r.offsets[coarse_row + 1] as usize {
+                    let i = r.columns[q] as usize;
+                    let weight = r.values[q];
+                    for k in a.offsets[i] as usize..a.offsets[i + 1] as usize {
+                        let j = a.columns[k] as usize;
+                        let v = weight * a.values[k];
+                        for m in p.offsets[j] as usize..p.offsets[j + 1] as usize {
+                            let c = p.columns[m] as usize;
+                            if !seen[c] {
+                                seen[c] = true;
+                                touched.push(c as u32);
+                            }
+                            acc[c] += v * p.values[m];
+                        }
+                    }
+                }
+                touched.sort_unstable();
+                let row = touched.iter().map(|&c| (c, acc[c as usize])).collect();
+                for &c in touched.iter() {
+                    acc[c as usize] = 0.0;
+                    seen[c as usize] = false;
+                }
+                touched.clear();
+                row
+            },
+        )
+        .collect();
+    from_rows(rows)
 }
 
 /// The multigrid hierarchy of one matrix.
@@ -165,6 +268,7 @@ impl Multigrid {
                     matrix: own,
                     inverse_diagonal,
                     aggregate: Vec::new(),
+                    prolongation: None,
                 });
                 break;
             }
@@ -175,15 +279,23 @@ impl Multigrid {
                     matrix: own,
                     inverse_diagonal,
                     aggregate: Vec::new(),
+                    prolongation: None,
                 });
                 break;
             }
-            let next = coarse_matrix(fine, &aggregate, coarse_size);
+            let (next, prolongation) = if SMOOTHED {
+                let p = smoothed_prolongation(fine, &aggregate, &inverse_diagonal);
+                let coarse = galerkin_product(&transpose(&p, coarse_size), fine, &p, coarse_size);
+                (coarse, Some(p))
+            } else {
+                (coarse_matrix(fine, &aggregate, coarse_size), None)
+            };
             let own = std::mem::replace(&mut matrix, next);
             self.levels.push(Level {
                 matrix: own,
                 inverse_diagonal,
                 aggregate,
+                prolongation,
             });
         }
         self.work = self
@@ -250,19 +362,44 @@ impl Multigrid {
             let level = &self.levels[l];
             let matrix = if l == 0 { fine } else { &level.matrix };
             matrix.multiply(&x, &mut residual);
+            residual
+                .par_iter_mut()
+                .zip(b.par_iter())
+                .for_each(|(r, b)| *r = b - *r);
             {
                 let coarse_b = &mut self.work[l + 1].0;
                 coarse_b.iter_mut().for_each(|v| *v = 0.0);
-                for i in 0..b.len() {
-                    coarse_b[level.aggregate[i] as usize] += b[i] - residual[i];
+                match &level.prolongation {
+                    // r_c = Pᵀ r, scattered row by row.
+                    Some(p) => {
+                        for (i, r) in residual.iter().enumerate() {
+                            for k in p.offsets[i] as usize..p.offsets[i + 1] as usize {
+                                coarse_b[p.columns[k] as usize] += p.values[k] * r;
+                            }
+                        }
+                    }
+                    None => {
+                        for (g, r) in level.aggregate.iter().zip(residual.iter()) {
+                            coarse_b[*g as usize] += r;
+                        }
+                    }
                 }
             }
             self.cycle(fine, l + 1);
             let level = &self.levels[l];
             let coarse_x = &self.work[l + 1].1;
-            x.par_iter_mut()
-                .zip(level.aggregate.par_iter())
-                .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]);
+            match &level.prolongation {
+                Some(p) => {
+                    p.multiply(coarse_x, &mut residual);
+                    x.par_iter_mut()
+                        .zip(residual.par_iter())
+                        .for_each(|(x, e)| *x += e);
+                }
+                None => x
+                    .par_iter_mut()
+                    .zip(level.aggregate.par_iter())
+                    .for_each(|(x, &g)| *x += OVER_CORRECTION * coarse_x[g as usize]),
+            }
         }
         let level = &self.levels[l];
         let matrix = if l == 0 { fine } else { &level.matrix };
