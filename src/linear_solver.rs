@@ -3,6 +3,19 @@
 use crate::math::Real;
 use rayon::prelude::*;
 
+/// Sorts sparse row entries by column and sums the entries of equal columns.
+pub(crate) fn merge_row(mut row: Vec<(u32, Real)>) -> Vec<(u32, Real)> {
+    row.sort_unstable_by_key(|e| e.0);
+    let mut merged: Vec<(u32, Real)> = Vec::with_capacity(row.len());
+    for (c, v) in row {
+        match merged.last_mut() {
+            Some(last) if last.0 == c => last.1 += v,
+            _ => merged.push((c, v)),
+        }
+    }
+    merged
+}
+
 /// A square sparse matrix in compressed-sparse-row form.
 #[derive(Clone, Debug, Default)]
 pub struct CsrMatrix {
@@ -145,14 +158,7 @@ impl IluBlock {
                 }
             }
             row.push(((i - start) as u32, 0.0));
-            row.sort_unstable_by_key(|e| e.0);
-            let mut merged: Vec<(u32, Real)> = Vec::with_capacity(row.len());
-            for &(c, v) in &row {
-                match merged.last_mut() {
-                    Some(last) if last.0 == c => last.1 += v,
-                    _ => merged.push((c, v)),
-                }
-            }
+            let merged = merge_row(std::mem::take(&mut row));
             let local = (i - start) as u32;
             let at = block.columns.len() + merged.iter().position(|e| e.0 == local).unwrap();
             block.diagonal_at.push(at as u32);

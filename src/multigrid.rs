@@ -11,7 +11,7 @@
 //! scaled by `OVER_CORRECTION`. The cycle is a V-cycle (`CYCLE_INDEX` = 2 gives
 //! W-cycles below the finest level: measured no faster).
 
-use crate::linear_solver::CsrMatrix;
+use crate::linear_solver::{merge_row, CsrMatrix};
 use crate::math::Real;
 use rayon::prelude::*;
 
@@ -57,15 +57,7 @@ fn smoothed_prolongation(a: &CsrMatrix, agg: &[u32], inverse_diagonal: &[Real]) 
             for k in a.offsets[i] as usize..a.offsets[i + 1] as usize {
                 row.push((agg[a.columns[k] as usize], -scale * a.values[k]));
             }
-            row.sort_unstable_by_key(|e| e.0);
-            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len());
-            for (c, v) in row {
-                match out.last_mut() {
-                    Some(last) if last.0 == c => last.1 += v,
-                    _ => out.push((c, v)),
-                }
-            }
-            out
+            merge_row(row)
         })
         .collect();
     from_rows(rows)
@@ -233,15 +225,7 @@ fn coarse_matrix(a: &CsrMatrix, agg: &[u32], coarse: usize) -> CsrMatrix {
                     row.push((agg[a.columns[k] as usize], a.values[k]));
                 }
             }
-            row.sort_unstable_by_key(|e| e.0);
-            let mut out: Vec<(u32, Real)> = Vec::with_capacity(row.len() / 4 + 1);
-            for (c, v) in row {
-                match out.last_mut() {
-                    Some(last) if last.0 == c => last.1 += v,
-                    _ => out.push((c, v)),
-                }
-            }
-            out
+            merge_row(row)
         })
         .collect();
     from_rows(rows)

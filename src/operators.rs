@@ -286,13 +286,6 @@ impl Operators {
         self.laplacian_fallbacks = regularised.1;
     }
 
-    /// ⟨∇f⟩_i (Eq. 5) for every row, from values `f` at all points (fluid then boundary).
-    pub fn gradient(&self, neighbours: &Neighbours, f: &[Real], out: &mut [Vector]) {
-        out.par_iter_mut().enumerate().for_each(|(i, g)| {
-            *g = self.gradient_at(neighbours, i, |j| f[j] - f[i]);
-        });
-    }
-
     /// B_i Σ_j W_ij x_ij Δ_j for a per-neighbour difference Δ_j given by `difference(j)`.
     #[inline]
     pub fn gradient_at(

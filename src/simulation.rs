@@ -276,15 +276,7 @@ impl Simulation {
     ) -> Result<(), SolverError> {
         let tiny = 1e-12 * end_time.abs().max(1.0);
         while end_time - self.time > tiny {
-            let remaining = end_time - self.time;
-            let natural = self.time_step_limits().0;
-            // Split the last stretch in two rather than end with a sliver.
-            let limit = if natural < remaining && remaining < 2.0 * natural {
-                0.5 * remaining
-            } else {
-                remaining
-            };
-            self.step(limit)?;
+            self.take_step(end_time - self.time, true)?;
             if end_time - self.time <= tiny {
                 self.time = end_time;
             }
@@ -295,20 +287,26 @@ impl Simulation {
         Ok(())
     }
 
-    /// The largest stable Δt now and which limit sets it.
-    pub fn time_step_limits(&self) -> (Real, TimeStepLimits) {
-        time_step::limits(&self.cloud, &self.physics, &self.numerics)
-    }
-
     /// Takes one projection step of at most `dt_limit` seconds.
     pub fn step(&mut self, dt_limit: Real) -> Result<StepReport, SolverError> {
+        self.take_step(dt_limit, false)
+    }
+
+    /// One step of at most `dt_limit` seconds, in this run's thread pool. With
+    /// `split_last`, a `dt_limit` between one and two stable steps is halved, so
+    /// that a run towards an end time does not finish with a sliver of a step.
+    fn take_step(&mut self, dt_limit: Real, split_last: bool) -> Result<StepReport, SolverError> {
         let pool = Arc::clone(&self.pool);
-        let report = pool.install(|| self.step_in_pool(dt_limit))?;
+        let report = pool.install(|| self.step_in_pool(dt_limit, split_last))?;
         self.last_step = report;
         Ok(report)
     }
 
-    fn step_in_pool(&mut self, dt_limit: Real) -> Result<StepReport, SolverError> {
+    fn step_in_pool(
+        &mut self,
+        dt_limit: Real,
+        split_last: bool,
+    ) -> Result<StepReport, SolverError> {
         let n = self.cloud.len();
         let radius = self.support_radius();
         let spacing = self.numerics.particle_spacing;
@@ -345,6 +343,11 @@ impl Simulation {
         // 2. Time step.
         let (natural_dt, mut limit) = time_step::limits(&self.cloud, &self.physics, &self.numerics);
         let mut dt = natural_dt;
+        let dt_limit = if split_last && natural_dt < dt_limit && dt_limit < 2.0 * natural_dt {
+            0.5 * dt_limit
+        } else {
+            dt_limit
+        };
         if dt_limit < dt {
             dt = dt_limit;
             limit = TimeStepLimits::CommunicationPoint;
