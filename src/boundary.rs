@@ -72,10 +72,20 @@ fn input<'a>(b: &BoundaryPoint, fluid: &'a [Vector], boundary_values: &'a [Vecto
 /// Appends to `out` (which holds the fluid values) the viscous-term velocity
 /// of every boundary point.
 pub fn fill_velocity(walls: &Walls, boundary: &[BoundaryPoint], out: &mut Vec<Vector>) {
+    fill_by_rule(boundary, out, |b, v| boundary_velocity(walls, b, v));
+}
+
+/// Appends the value `rule(b, input)` of every boundary point b in order, its
+/// input being its source's value or, for a twice-mirrored point, its parent's.
+fn fill_by_rule(
+    boundary: &[BoundaryPoint],
+    out: &mut Vec<Vector>,
+    rule: impl Fn(&BoundaryPoint, &Vector) -> Vector,
+) {
     let n = out.len();
     for b in boundary {
         let (fluid, values) = out.split_at(n);
-        let v = boundary_velocity(walls, b, input(b, fluid, values));
+        let v = rule(b, input(b, fluid, values));
         out.push(v);
     }
 }
@@ -89,12 +99,9 @@ pub fn fill_velocity_for_divergence(
     dt: Real,
     out: &mut Vec<Vector>,
 ) {
-    let n = out.len();
-    for b in boundary {
-        let (fluid, values) = out.split_at(n);
-        let v = boundary_velocity_for_divergence(walls, b, input(b, fluid, values), body, dt);
-        out.push(v);
-    }
+    fill_by_rule(boundary, out, |b, v| {
+        boundary_velocity_for_divergence(walls, b, v, body, dt)
+    });
 }
 
 /// q_b (p_b = p_s + q_b) of every boundary point, into `out`.
