@@ -3,15 +3,20 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod boundary;
+pub mod contact_angle;
 pub mod domain;
+pub mod fmi;
 pub mod interface;
 pub mod kernel;
 pub mod linear_solver;
 pub mod math;
+#[path = "../modelDescription/xml.rs"]
+pub mod model_description;
 pub mod multigrid;
 pub mod neighbours;
 pub mod observables;
 pub mod operators;
+pub mod package;
 pub mod points;
 pub mod pressure;
 pub mod scene;
@@ -19,5 +24,7 @@ pub mod settings;
 pub mod shifting;
 pub mod simulation;
 pub mod time_step;
+pub mod variables;
 pub mod viscosity;
+pub mod vtk;
 pub mod walls;

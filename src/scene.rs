@@ -241,9 +241,40 @@ impl Default for Experiment {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
-    /// Observable names (see [`crate::observables::NAMES`]); empty = all that apply.
+    /// Observable names (outputs of [`crate::variables::Variable`]); empty = all that apply.
     #[serde(default)]
     pub observables: Vec<String>,
+    /// Directory for ParaView files of the points; empty = none.
+    #[serde(default)]
+    pub vtk_dir: String,
+    /// Simulated time between ParaView files, s (0 = one per communication step).
+    #[serde(default)]
+    pub vtk_interval: Real,
+}
+
+/// Surface tension of the fluid 1 – fluid 2 interface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceTensionSpec {
+    /// Surface tension coefficient σ, N/m.
+    pub sigma: Real,
+}
+
+/// The dynamic contact angle model's parameters (method.md, Eq. 11–16).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactAngleSpec {
+    /// Most stable advancing angle θ_mda, degrees.
+    pub advancing: Real,
+    /// Most stable receding angle θ_mdr, degrees.
+    pub receding: Real,
+    /// Reference speed U_ref of the velocity correction (Eq. 13), m/s.
+    #[serde(default = "unit_speed")]
+    pub velocity_scale: Real,
+}
+
+fn unit_speed() -> Real {
+    1.0
 }
 
 /// A scene file.
@@ -275,6 +306,12 @@ pub struct Scene {
     /// Effects the scene has.
     #[serde(default)]
     pub effects: Effects,
+    /// Surface tension parameters (needed when the scene has the effect).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_tension: Option<SurfaceTensionSpec>,
+    /// Contact angle parameters (needed when the scene has the effect).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle: Option<ContactAngleSpec>,
     /// Numerical settings.
     #[serde(default)]
     pub numerics: NumericsSpec,
@@ -400,66 +437,37 @@ impl Scene {
         )
     }
 
-    /// Sets a parameter by its FMI name (e.g. `fluid2.density`, `numerics.particle_spacing`,
-    /// `gravity_y`) from its text form, then re-checks the scene.
+    /// Sets a parameter or input by its FMI name (e.g. `fluid2.density`,
+    /// `numerics.particle_spacing`, `gravity_y`) from its text form, then
+    /// re-checks the scene. The names are those of the variable table.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), SceneError> {
-        let real = || -> Result<Real, SceneError> {
-            value
-                .trim()
-                .parse::<Real>()
-                .map_err(|_| error(name, format!("'{value}' is not a number")))
-        };
-        let count = || -> Result<usize, SceneError> {
-            value
-                .trim()
-                .parse::<usize>()
-                .map_err(|_| error(name, format!("'{value}' is not a non-negative integer")))
-        };
-        match name {
-            "fluid1.density" => self.fluid1.density = real()?,
-            "fluid1.viscosity" => self.fluid1.viscosity = real()?,
-            "fluid2.density" => self.fluid2.density = real()?,
-            "fluid2.viscosity" => self.fluid2.viscosity = real()?,
-            "gravity_x" => self.gravity[0] = real()?,
-            "gravity_y" => self.gravity[1] = real()?,
-            "acceleration_x" => self.body_acceleration[0] = real()?,
-            "acceleration_y" => self.body_acceleration[1] = real()?,
-            "numerics.particle_spacing" => self.numerics.particle_spacing = Some(real()?),
-            "numerics.support_factor" => self.numerics.support_factor = Some(real()?),
-            "numerics.ppe_tolerance" => self.numerics.ppe_tolerance = Some(real()?),
-            "numerics.cfl" => self.numerics.cfl = Some(real()?),
-            "numerics.shifting" => self.numerics.shifting = Some(real()?),
-            "numerics.max_time_step" => self.numerics.max_time_step = Some(real()?),
-            "numerics.threads" => self.numerics.threads = Some(count()?),
-            "numerics.viscosity" => {
-                self.numerics.viscosity = Some(match value.trim() {
-                    "explicit" => crate::settings::ViscosityScheme::Explicit,
-                    "implicit" => crate::settings::ViscosityScheme::Implicit,
-                    other => {
-                        return Err(error(
-                            name,
-                            format!("'{other}' is neither 'explicit' nor 'implicit'"),
-                        ))
-                    }
-                })
-            }
-            "numerics.laplacian" => {
-                self.numerics.laplacian = Some(match value.trim() {
-                    "ldd" => crate::operators::LaplacianKind::Ldd,
-                    "corrected" => crate::operators::LaplacianKind::Corrected,
-                    other => {
-                        return Err(error(
-                            name,
-                            format!("'{other}' is neither 'ldd' nor 'corrected'"),
-                        ))
-                    }
-                })
-            }
-            "experiment.stop_time" => self.experiment.stop_time = real()?,
-            "experiment.output_step" => self.experiment.output_step = real()?,
-            _ => return Err(error(name, "no such parameter")),
-        }
+        let variable = crate::variables::Variable::by_name(name)
+            .ok_or_else(|| error(name, "no such parameter"))?;
+        let value = variable.parse(value)?;
+        crate::variables::set_scene_value(self, variable, value)?;
         self.validate()
+    }
+
+    /// A fresh run of this scene at t = 0, after checking that every effect it
+    /// switches on is available in this build.
+    pub fn try_build(&self) -> Result<Simulation, SceneError> {
+        self.validate()?;
+        crate::variables::check_bounds(self)?;
+        if self.effects.surface_tension {
+            return Err(error(
+                "effects.surface_tension",
+                "surface tension is not available in this build of mpldd yet; \
+                 set effects.surface_tension = false to run the scene without it",
+            ));
+        }
+        if self.effects.contact_angle {
+            return Err(error(
+                "effects.contact_angle",
+                "the dynamic contact angle is not available in this build of mpldd yet; \
+                 set effects.contact_angle = false to run the scene without it",
+            ));
+        }
+        Ok(self.build())
     }
 
     /// Checks every value; the first problem found is returned.
@@ -650,19 +658,66 @@ impl Scene {
                 ));
             }
         }
+        let outputs: Vec<&str> = crate::variables::Variable::ALL
+            .iter()
+            .filter(|v| v.info().causality == crate::variables::Causality::Output)
+            .map(|v| v.name())
+            .collect();
         if let Some(bad) = self
             .output
             .observables
             .iter()
-            .find(|o| !crate::observables::NAMES.contains(&o.as_str()))
+            .find(|o| !outputs.contains(&o.as_str()))
         {
             return Err(error(
                 "output.observables",
-                format!(
-                    "unknown observable '{bad}'; known: {}",
-                    crate::observables::NAMES.join(", ")
-                ),
+                format!("unknown observable '{bad}'; known: {}", outputs.join(", ")),
             ));
+        }
+        non_negative("output.vtk_interval", self.output.vtk_interval)?;
+        if self.effects.surface_tension {
+            match &self.surface_tension {
+                None => {
+                    return Err(error(
+                        "surface_tension",
+                        "the scene has effects.surface_tension but no [surface_tension] table with sigma",
+                    ))
+                }
+                Some(st) => non_negative("sigma", st.sigma)?,
+            }
+        }
+        if self.effects.contact_angle {
+            match &self.contact_angle {
+                None => {
+                    return Err(error(
+                        "contact_angle",
+                        "the scene has effects.contact_angle but no [contact_angle] table",
+                    ))
+                }
+                Some(ca) => {
+                    for (field, angle) in [
+                        ("contact_angle.advancing", ca.advancing),
+                        ("contact_angle.receding", ca.receding),
+                    ] {
+                        if !(0.0..=180.0).contains(&angle) {
+                            return Err(error(
+                                field,
+                                format!("must lie in [0, 180] degrees, got {angle}"),
+                            ));
+                        }
+                    }
+                    if ca.advancing < ca.receding {
+                        return Err(error(
+                            "contact_angle.advancing",
+                            format!(
+                                "must not be below contact_angle.receding ({}), got {}",
+                                ca.receding, ca.advancing
+                            ),
+                        ));
+                    }
+                    positive("contact_angle.velocity_scale", ca.velocity_scale)?;
+                }
+            }
         }
         Ok(())
     }

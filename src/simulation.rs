@@ -213,7 +213,68 @@ pub struct Simulation {
     pressure: PressureSolver,
     implicit_viscosity: ImplicitViscosity,
     work: Workspace,
-    pool: Arc<rayon::ThreadPool>,
+    pool: WorkerPool,
+}
+
+/// What a run needs to continue exactly where it was: the points, the clock
+/// and the last step's report (settings and geometry come from the scene).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunState {
+    /// The fluid points.
+    pub cloud: PointCloud,
+    /// Simulated time, s.
+    pub time: Real,
+    /// Internal steps taken.
+    pub steps: u64,
+    /// What the last step did.
+    pub last_step: StepReport,
+    /// Extra body acceleration a(t) at that time, m/s² (an FMI input).
+    pub body_acceleration: Vector,
+}
+
+/// The run's own worker threads. Dropping it ends them and waits until each
+/// has exited, so that no thread of this library outlives its instance (and a
+/// host may unload the library after freeing the instance).
+struct WorkerPool {
+    pool: Option<Arc<rayon::ThreadPool>>,
+    workers: Vec<std::thread::JoinHandle<()>>,
+}
+
+impl WorkerPool {
+    fn new(threads: usize) -> WorkerPool {
+        let mut workers = Vec::new();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .spawn_handler(|thread| {
+                let name = format!("mpldd-worker-{}", thread.index());
+                workers.push(
+                    std::thread::Builder::new()
+                        .name(name)
+                        .spawn(|| thread.run())?,
+                );
+                Ok(())
+            })
+            .build()
+            .expect("thread pool");
+        WorkerPool {
+            pool: Some(Arc::new(pool)),
+            workers,
+        }
+    }
+
+    fn pool(&self) -> Arc<rayon::ThreadPool> {
+        Arc::clone(self.pool.as_ref().expect("pool is alive until drop"))
+    }
+}
+
+impl Drop for WorkerPool {
+    fn drop(&mut self) {
+        // The last reference to the pool: dropping it tells the workers to exit.
+        drop(self.pool.take());
+        for worker in self.workers.drain(..) {
+            let _ = worker.join();
+        }
+    }
 }
 
 impl Simulation {
@@ -225,13 +286,7 @@ impl Simulation {
         numerics: Numerics,
         cloud: PointCloud,
     ) -> Self {
-        let pool = Arc::new(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(numerics.threads)
-                .thread_name(|i| format!("mpldd-worker-{i}"))
-                .build()
-                .expect("thread pool"),
-        );
+        let pool = WorkerPool::new(numerics.threads);
         let lattice_weight_sum =
             shifting::lattice_weight_sum(numerics.particle_spacing, numerics.support_radius());
         Simulation {
@@ -250,6 +305,33 @@ impl Simulation {
             work: Workspace::default(),
             pool,
         }
+    }
+
+    /// Runs `work` in this run's thread pool (so that nothing of it uses
+    /// rayon's global pool).
+    pub fn install<R: Send>(&self, work: impl FnOnce(&Simulation) -> R + Send) -> R {
+        self.pool.pool().install(|| work(self))
+    }
+
+    /// The state to continue from later (see [`Simulation::restore`]).
+    pub fn snapshot(&self) -> RunState {
+        RunState {
+            cloud: self.cloud.clone(),
+            time: self.time,
+            steps: self.steps,
+            last_step: self.last_step,
+            body_acceleration: self.physics.body_acceleration,
+        }
+    }
+
+    /// Continues from `state`, taken from a run of the same scene: the next
+    /// steps repeat those that followed the snapshot, bit for bit.
+    pub fn restore(&mut self, state: RunState) {
+        self.cloud = state.cloud;
+        self.time = state.time;
+        self.steps = state.steps;
+        self.last_step = state.last_step;
+        self.physics.body_acceleration = state.body_acceleration;
     }
 
     /// Support radius r_s, m.
@@ -296,7 +378,7 @@ impl Simulation {
     /// `split_last`, a `dt_limit` between one and two stable steps is halved, so
     /// that a run towards an end time does not finish with a sliver of a step.
     fn take_step(&mut self, dt_limit: Real, split_last: bool) -> Result<StepReport, SolverError> {
-        let pool = Arc::clone(&self.pool);
+        let pool = self.pool.pool();
         let report = pool.install(|| self.step_in_pool(dt_limit, split_last))?;
         self.last_step = report;
         Ok(report)

@@ -3,13 +3,15 @@
 //! ```text
 //! mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
 //! mpldd profile <scene.toml> [--steps N] [--set name=value]...
+//! mpldd pack <scene.toml> [-o scene.fmu] [--library libmpldd.so]
 //! ```
 //!
 //! `profile` takes five warm-up steps, then `N` steps (20 by default), and
 //! prints point-steps per second, peak memory per point and each stage's share.
 
-use mpldd::observables::{Observables, NAMES};
+use mpldd::observables::{measured_names, Observables};
 use mpldd::scene::Scene;
+use mpldd::variables::Variable;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,7 +19,8 @@ use std::time::Instant;
 
 const USAGE: &str =
     "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
-       mpldd profile <scene.toml> [--steps N] [--set name=value]...";
+       mpldd profile <scene.toml> [--steps N] [--set name=value]...
+       mpldd pack <scene.toml> [-o scene.fmu] [--library libmpldd.so]";
 
 struct RunArgs {
     profile: bool,
@@ -102,7 +105,7 @@ fn peak_memory() -> Option<f64> {
 /// Runs `steps` steps after five warm-up steps and prints where the time goes.
 fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
     let before = peak_memory().unwrap_or(0.0);
-    let mut sim = scene.build();
+    let mut sim = scene.try_build().map_err(|e| e.to_string())?;
     let n = sim.cloud.len();
     for _ in 0..5 {
         sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
@@ -167,16 +170,10 @@ fn run(args: RunArgs) -> Result<(), String> {
     if !(stop > 0.0 && stop.is_finite()) {
         return Err(format!("--until: {stop} must be a positive time"));
     }
-    let columns: Vec<&str> = if scene.output.observables.is_empty() {
-        NAMES.to_vec()
-    } else {
-        scene
-            .output
-            .observables
-            .iter()
-            .map(String::as_str)
-            .collect()
-    };
+    let columns: Vec<&str> = measured_names()
+        .into_iter()
+        .filter(|name| Variable::by_name(name).is_some_and(|v| v.applies_to(&scene)))
+        .collect();
     let mut out: Box<dyn Write> = match &args.csv {
         Some(path) => {
             if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -198,7 +195,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         writeln!(out, "{line}").map_err(|e| e.to_string())
     };
     writeln!(out, "time,{}", columns.join(",")).map_err(|e| e.to_string())?;
-    let mut sim = scene.build();
+    let mut sim = scene.try_build().map_err(|e| e.to_string())?;
     if !args.quiet {
         eprintln!(
             "{}: {} points, δr = {} m, until t = {stop} s",
@@ -207,7 +204,7 @@ fn run(args: RunArgs) -> Result<(), String> {
             sim.numerics.particle_spacing
         );
     }
-    write_row(&mut out, &Observables::measure(&sim))?;
+    write_row(&mut out, &sim.install(Observables::measure))?;
     let started = Instant::now();
     let mut last_report = Instant::now();
     let step = scene.experiment.output_step;
@@ -225,7 +222,7 @@ fn run(args: RunArgs) -> Result<(), String> {
             true
         })
         .map_err(|e| format!("\nstopped: {e}"))?;
-        write_row(&mut out, &Observables::measure(&sim))?;
+        write_row(&mut out, &sim.install(Observables::measure))?;
         if target >= stop {
             break;
         }
@@ -245,9 +242,56 @@ fn run(args: RunArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// `mpldd pack`: the scene as an FMU with this build's binary.
+fn pack(args: &[String]) -> Result<(), String> {
+    let mut it = args.iter();
+    let mut scene = None;
+    let mut output = None;
+    let mut library = None;
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "-o" | "--output" => {
+                output = Some(PathBuf::from(
+                    it.next()
+                        .ok_or_else(|| format!("{arg} needs a file\n{USAGE}"))?,
+                ))
+            }
+            "--library" => {
+                library = Some(PathBuf::from(
+                    it.next()
+                        .ok_or_else(|| format!("--library needs a file\n{USAGE}"))?,
+                ))
+            }
+            other if other.starts_with('-') => {
+                return Err(format!("unknown option '{other}'\n{USAGE}"))
+            }
+            other => {
+                if scene.replace(PathBuf::from(other)).is_some() {
+                    return Err(format!("more than one scene file given\n{USAGE}"));
+                }
+            }
+        }
+    }
+    let scene = scene.ok_or_else(|| format!("no scene file given\n{USAGE}"))?;
+    let output = output.unwrap_or_else(|| {
+        PathBuf::from(scene.file_stem().unwrap_or_default()).with_extension("fmu")
+    });
+    let library = library
+        .or_else(mpldd::package::default_library)
+        .ok_or("cannot locate the FMU binary; pass --library")?;
+    mpldd::package::pack(&scene, &library, &output)?;
+    eprintln!("packed {} -> {}", scene.display(), output.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match parse(&args).and_then(run) {
+    let result = if args.first().map(String::as_str) == Some("pack") {
+        pack(&args[1..])
+    } else {
+        parse(&args).and_then(run)
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("mpldd: {message}");

@@ -52,7 +52,7 @@ impl Neighbours {
 }
 
 /// A fixed-radius neighbour search.
-pub trait NeighbourSearch: Send {
+pub trait NeighbourSearch: Send + Sync {
     /// Finds, for each of the first `queries` points of `positions`, every
     /// point of `positions` (queries and others) within `radius`, and writes
     /// them to `out` (reusing its storage).

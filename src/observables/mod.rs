@@ -6,25 +6,7 @@ pub mod contour;
 use crate::math::{Real, Vector, DIM};
 use crate::points::{PointCloud, DISPERSED};
 use crate::simulation::Simulation;
-
-/// Every observable name, as reported in CSV columns and FMI outputs.
-pub const NAMES: &[&str] = &[
-    "fluid2.centroid_x",
-    "fluid2.centroid_y",
-    "fluid2.velocity_x",
-    "fluid2.velocity_y",
-    "fluid2.area",
-    "fluid2.width",
-    "fluid2.height",
-    "fluid2.circularity",
-    "fluid1.area",
-    "kinetic_energy",
-    "max_speed",
-    "solver.steps",
-    "solver.points",
-    "solver.ppe_iterations",
-    "solver.dt",
-];
+use crate::variables::Variable;
 
 /// The measured state of a run at one instant.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -58,6 +40,10 @@ pub struct Observables {
     pub ppe_iterations: usize,
     /// Last internal step, s.
     pub dt: Real,
+    /// Mean pressure of fluid 2 minus that of fluid 1, over points with no
+    /// neighbour of the other fluid within the support radius, Pa (measured by
+    /// [`pressure_jump`] where a scene asks for it; NaN until then).
+    pub pressure_jump: Real,
 }
 
 impl Observables {
@@ -96,30 +82,86 @@ impl Observables {
         o.points = cloud.len();
         o.ppe_iterations = simulation.last_step.ppe_iterations;
         o.dt = simulation.last_step.dt;
+        o.pressure_jump = Real::NAN;
         o
     }
 
-    /// The value of observable `name` (one of [`NAMES`]).
-    pub fn get(&self, name: &str) -> Option<Real> {
-        Some(match name {
-            "fluid2.centroid_x" => self.centroid[0],
-            "fluid2.centroid_y" => self.centroid[1],
-            "fluid2.velocity_x" => self.velocity[0],
-            "fluid2.velocity_y" => self.velocity[1],
-            "fluid2.area" => self.area,
-            "fluid2.width" => self.width,
-            "fluid2.height" => self.height,
-            "fluid2.circularity" => self.circularity,
-            "fluid1.area" => self.continuous_area,
-            "kinetic_energy" => self.kinetic_energy,
-            "max_speed" => self.max_speed,
-            "solver.steps" => self.steps as Real,
-            "solver.points" => self.points as Real,
-            "solver.ppe_iterations" => self.ppe_iterations as Real,
-            "solver.dt" => self.dt,
+    /// The value of output `variable`; None for a variable that is not an
+    /// output or that this build does not measure.
+    pub fn value(&self, variable: Variable) -> Option<Real> {
+        use Variable as V;
+        Some(match variable {
+            V::Fluid2CentroidX => self.centroid[0],
+            V::Fluid2CentroidY => self.centroid[1],
+            V::Fluid2VelocityX => self.velocity[0],
+            V::Fluid2VelocityY => self.velocity[1],
+            V::Fluid2Area => self.area,
+            V::Fluid2Width => self.width,
+            V::Fluid2Height => self.height,
+            V::Fluid2Circularity => self.circularity,
+            V::Fluid2PressureJump if !self.pressure_jump.is_nan() => self.pressure_jump,
+            V::Fluid1Area => self.continuous_area,
+            V::KineticEnergy => self.kinetic_energy,
+            V::MaxSpeed => self.max_speed,
+            V::SolverSteps => self.steps as Real,
+            V::SolverPoints => self.points as Real,
+            V::SolverPpeIterations => self.ppe_iterations as Real,
+            V::SolverDt => self.dt,
             _ => return None,
         })
     }
+
+    /// The value of the output called `name`.
+    pub fn get(&self, name: &str) -> Option<Real> {
+        self.value(Variable::by_name(name)?)
+    }
+}
+
+/// The names of the outputs [`Observables::value`] measures, in table order.
+pub fn measured_names() -> Vec<&'static str> {
+    let o = Observables {
+        pressure_jump: 0.0,
+        ..Observables::default()
+    };
+    Variable::ALL
+        .iter()
+        .filter(|v| o.value(**v).is_some())
+        .map(|v| v.name())
+        .collect()
+}
+
+/// Mean pressure of fluid 2 minus that of fluid 1, each over the points that
+/// have no point of the other fluid within the support radius, Pa (the
+/// Laplace pressure of a droplet at rest). 0 when either set is empty.
+pub fn pressure_jump(simulation: &Simulation) -> Real {
+    use crate::neighbours::{NeighbourAlgorithm, Neighbours};
+    let cloud = &simulation.cloud;
+    let mut neighbours = Neighbours::default();
+    let mut search = NeighbourAlgorithm::CellList.build();
+    search.search(
+        &cloud.position,
+        cloud.len(),
+        &simulation.domain,
+        simulation.support_radius(),
+        &mut neighbours,
+    );
+    let mut sum = [0.0; 2];
+    let mut count = [0usize; 2];
+    for i in 0..cloud.len() {
+        if neighbours
+            .of(i)
+            .iter()
+            .all(|&j| cloud.phase[j as usize] == cloud.phase[i])
+        {
+            let k = usize::from(cloud.phase[i] == DISPERSED);
+            sum[k] += cloud.pressure[i];
+            count[k] += 1;
+        }
+    }
+    if count[0] == 0 || count[1] == 0 {
+        return 0.0;
+    }
+    sum[1] / count[1] as Real - sum[0] / count[0] as Real
 }
 
 /// Centroid, mean velocity, extents, kinetic energy and largest speed from the points.

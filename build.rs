@@ -1,0 +1,155 @@
+//! Turns the FMU's one variable table, `modelDescription/variables.toml`, into
+//! Rust (`$OUT_DIR/variables.rs`, included by `src/variables.rs`) and into the
+//! table digest that enters every FMU's GUID. A malformed table stops the build
+//! with a message naming the row.
+
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use std::collections::HashSet;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+const TABLE: &str = "modelDescription/variables.toml";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    variable: Vec<Row>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Row {
+    name: String,
+    value_reference: u32,
+    #[serde(rename = "type")]
+    kind: String,
+    causality: String,
+    variability: Option<String>,
+    unit: Option<String>,
+    min: Option<toml::Value>,
+    max: Option<toml::Value>,
+    effect: Option<String>,
+    description: String,
+}
+
+fn fail(message: String) -> ! {
+    panic!("{TABLE}: {message}");
+}
+
+/// `fluid1.density` → `Fluid1Density`.
+fn variant_name(name: &str) -> String {
+    name.split(['.', '_'])
+        .map(|part| {
+            let mut chars = part.chars();
+            match chars.next() {
+                Some(first) => first.to_ascii_uppercase().to_string() + chars.as_str(),
+                None => String::new(),
+            }
+        })
+        .collect()
+}
+
+fn bound(row: &Row, value: &Option<toml::Value>, which: &str) -> String {
+    match value {
+        None => "None".into(),
+        Some(toml::Value::Float(v)) => format!("Some({v:?})"),
+        Some(toml::Value::Integer(v)) => format!("Some({:?})", *v as f64),
+        Some(other) => fail(format!(
+            "{}: {which} must be a number, got {other}",
+            row.name
+        )),
+    }
+}
+
+fn main() {
+    println!("cargo:rerun-if-changed={TABLE}");
+    println!("cargo:rerun-if-changed=build.rs");
+    let text = std::fs::read_to_string(TABLE).unwrap_or_else(|e| fail(format!("cannot read: {e}")));
+    let table: Table = toml::from_str(&text).unwrap_or_else(|e| fail(format!("{e}")));
+
+    let mut names = HashSet::new();
+    let mut references = HashSet::new();
+    let mut variants = HashSet::new();
+    let mut rows = String::new();
+    let mut all = String::new();
+    let mut enum_body = String::new();
+    for row in &table.variable {
+        if !names.insert(row.name.clone()) {
+            fail(format!("{} is declared twice", row.name));
+        }
+        if !references.insert(row.value_reference) {
+            fail(format!(
+                "{}: value_reference {} is taken",
+                row.name, row.value_reference
+            ));
+        }
+        let variant = variant_name(&row.name);
+        if !variants.insert(variant.clone()) {
+            fail(format!("{}: Rust name {variant} clashes", row.name));
+        }
+        let kind = match row.kind.as_str() {
+            "Real" | "Integer" | "Boolean" | "String" => row.kind.clone(),
+            other => fail(format!("{}: unknown type {other}", row.name)),
+        };
+        let causality = match row.causality.as_str() {
+            "parameter" => "Parameter",
+            "calculatedParameter" => "CalculatedParameter",
+            "input" => "Input",
+            "output" => "Output",
+            other => fail(format!("{}: unknown causality {other}", row.name)),
+        };
+        let variability = match (row.variability.as_deref(), causality, kind.as_str()) {
+            (Some("fixed"), _, _) => "Fixed",
+            (Some("tunable"), _, _) => "Tunable",
+            (Some("continuous"), _, "Real") => "Continuous",
+            (Some("discrete"), _, _) => "Discrete",
+            (Some(other), _, _) => fail(format!("{}: variability {other} not allowed", row.name)),
+            (None, "Parameter" | "CalculatedParameter", _) => "Fixed",
+            (None, _, "Real") => "Continuous",
+            (None, _, _) => "Discrete",
+        };
+        let effect = match row.effect.as_deref() {
+            None => "None".to_string(),
+            Some("surface_tension") => "Some(Effect::SurfaceTension)".into(),
+            Some("contact_angle") => "Some(Effect::ContactAngle)".into(),
+            Some(other) => fail(format!("{}: unknown effect {other}", row.name)),
+        };
+        if row.description.trim().is_empty() {
+            fail(format!("{}: description must not be empty", row.name));
+        }
+        writeln!(
+            rows,
+            "    VariableInfo {{ name: {:?}, value_reference: {}, kind: Kind::{kind}, causality: Causality::{causality}, variability: Variability::{variability}, unit: {}, min: {}, max: {}, effect: {effect}, description: {:?} }},",
+            row.name,
+            row.value_reference,
+            match &row.unit { Some(u) => format!("Some({u:?})"), None => "None".into() },
+            bound(row, &row.min, "min"),
+            bound(row, &row.max, "max"),
+            row.description,
+        )
+        .unwrap();
+        writeln!(enum_body, "    /// `{}`: {}", row.name, row.description).unwrap();
+        writeln!(enum_body, "    {variant},").unwrap();
+        writeln!(all, "        Variable::{variant},").unwrap();
+    }
+
+    let digest: String = Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let code = format!(
+        "// Generated by build.rs from {TABLE}; do not edit.\n\n\
+         /// Every FMI variable of the unit, in table order.\n\
+         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]\n\
+         pub enum Variable {{\n{enum_body}}}\n\n\
+         impl Variable {{\n    /// All variables, in table order.\n    pub const ALL: &'static [Variable] = &[\n{all}    ];\n}}\n\n\
+         /// The rows of the table, indexed by `Variable as usize`.\n\
+         pub static TABLE: [VariableInfo; {n}] = [\n{rows}];\n\n\
+         /// SHA-256 of the variable table's text (part of every FMU's GUID).\n\
+         pub const TABLE_DIGEST: &str = {digest:?};\n",
+        n = table.variable.len(),
+    );
+    let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("variables.rs");
+    std::fs::write(out, code).unwrap();
+}

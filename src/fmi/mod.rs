@@ -1,0 +1,14 @@
+//! The FMI 2.0 Co-Simulation unit. [`abi`] is the thin unsafe edge: each
+//! exported `fmi2…` function turns pointers into slices and strings and calls
+//! a method of [`instance::Instance`], the safe instance type, inside
+//! `catch_unwind`. [`state_machine`] holds the one table of which call is legal
+//! in which state. Nothing outside this module knows FMI exists, except the
+//! variable table it shares with the command line.
+
+pub mod abi;
+pub mod instance;
+pub mod logging;
+pub mod snapshot;
+pub mod state_machine;
+
+pub use instance::{Instance, Status};
