@@ -1,25 +1,39 @@
 # mpldd — the two commands a newcomer runs, and the ones behind them.
 CARGO ?= cargo
 
-.PHONY: all build test demo lint bench profile clean
+SCENES := $(wildcard cases/*.toml)
+PYTHON := .venv/bin/python
+
+.PHONY: all build fmu test test-rust test-python demo lint bench profile clean
 
 all: build
 
 build:
 	$(CARGO) build --release
 
-## Everything that must pass: the Rust tests in release mode (physics at coarse resolution).
-test: lint
+## Every scene in cases/ as target/fmu/<scene>.fmu (one shared binary, the scene in resources/).
+fmu: build
+	@mkdir -p target/fmu
+	@for scene in $(SCENES); do \
+		./target/release/mpldd pack $$scene -o target/fmu/$$(basename $$scene .toml).fmu || exit 1; \
+	done
+
+## Everything that must pass: lint, the Rust tests in release mode (physics at
+## coarse resolution), then the FMUs through FMPy (pytest).
+test: lint test-rust test-python
+
+test-rust:
 	$(CARGO) test --release --lib --bins --tests
 
-## The main job (for now the command-line tool; the FMU issue moves it to FMPy):
-## run the default scene and write its observables to out/.
-demo: build .venv/ready
-	mkdir -p out
-	./target/release/mpldd run cases/falling_blob.toml --csv out/falling_blob.csv
-	.venv/bin/python scripts/plot_observables.py out/falling_blob.csv out/falling_blob.png
+test-python: fmu .venv/ready
+	$(PYTHON) -m pytest -q tests/python
 
-## The Python environment of the demo (and, later, the FMPy tests).
+## The main job: build the FMUs and run the default scene (the rising bubble)
+## under fmpy.simulate_fmu, writing a CSV of its outputs and a PNG plot to out/.
+demo: fmu .venv/ready
+	$(PYTHON) scripts/demo.py target/fmu/rising_bubble.fmu out
+
+## The Python environment of the demo and the FMPy tests.
 .venv/ready: requirements.txt
 	python3 -m venv .venv
 	.venv/bin/pip install --quiet -r requirements.txt

@@ -110,13 +110,13 @@ pub struct Region {
     /// 1 (continuous) or 2 (dispersed).
     pub fluid: u8,
     /// Rectangle shape.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub rectangle: Option<Rectangle>,
     /// Circle shape.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub circle: Option<Circle>,
     /// Polygon shape.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub polygon: Option<Polygon>,
 }
 
@@ -307,10 +307,10 @@ pub struct Scene {
     #[serde(default)]
     pub effects: Effects,
     /// Surface tension parameters (needed when the scene has the effect).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub surface_tension: Option<SurfaceTensionSpec>,
     /// Contact angle parameters (needed when the scene has the effect).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub contact_angle: Option<ContactAngleSpec>,
     /// Numerical settings.
     #[serde(default)]
@@ -451,8 +451,8 @@ impl Scene {
     /// A fresh run of this scene at t = 0, after checking that every effect it
     /// switches on is available in this build.
     pub fn try_build(&self) -> Result<Simulation, SceneError> {
-        self.validate()?;
         crate::variables::check_bounds(self)?;
+        self.validate()?;
         if self.effects.surface_tension {
             return Err(error(
                 "effects.surface_tension",

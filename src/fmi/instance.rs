@@ -343,7 +343,7 @@ impl Instance {
 
     /// The outputs of `simulation` now, measured in its own thread pool.
     fn measure(&self, simulation: &Simulation) -> Observables {
-        let with_jump = Variable::Fluid2PressureJump.applies_to(&self.scene);
+        let with_jump = Variable::Fluid2PressureJump.applies_to(&self.base);
         simulation.install(|s| {
             let mut o = Observables::measure(s);
             if with_jump {
@@ -514,10 +514,12 @@ impl Instance {
             let info = variable.info();
             let stepping = self.state == State::StepComplete;
             match info.causality {
-                Causality::Parameter if stepping => return self.error(&format!(
+                Causality::Parameter if stepping => {
+                    return self.error(&format!(
                     "{function}: {} is a fixed parameter; set it before fmi2ExitInitializationMode",
                     info.name
-                )),
+                ))
+                }
                 Causality::Parameter | Causality::Input => {}
                 other => {
                     return self.error(&format!(

@@ -1,0 +1,98 @@
+"""fmpy.simulate_fmu runs each scene: defaults, a stop time that is not a
+multiple of the step, random step sizes, early stop from step_finished."""
+import math
+import random
+
+import numpy as np
+import pytest
+
+from fmpy import simulate_fmu
+
+from conftest import SCENES, Unit, fmu_path, runnable
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_runs_each_scene_with_its_defaults(scene):
+    result = simulate_fmu(fmu_path(scene), stop_time=0.05, start_values=runnable(scene, coarse=False))
+    assert result["time"][-1] == pytest.approx(0.05)
+    for name in result.dtype.names:
+        assert np.all(np.isfinite(result[name])), name
+    assert result["solver.steps"][-1] > 0
+
+
+@pytest.mark.parametrize("scene", ["rising_bubble", "square_droplet", "static_droplet"])
+def test_a_scene_with_an_unavailable_effect_is_refused_with_its_name(scene):
+    messages = []
+    with pytest.raises(Exception):
+        simulate_fmu(fmu_path(scene), stop_time=0.05,
+                     logger=lambda *args: messages.append(args[-1]))
+    text = "\n".join(str(m) for m in messages)
+    assert "effects.surface_tension" in text, text
+
+
+def test_stop_time_that_is_not_a_multiple_of_the_step():
+    result = simulate_fmu(fmu_path("falling_blob"), stop_time=0.105, output_interval=0.02,
+                          start_values=runnable("falling_blob"))
+    assert result["time"][-1] == pytest.approx(0.105, abs=1e-12)
+    assert result["solver.steps"][-1] > 0
+
+
+def outputs_at(unit: Unit, steps: list, names: list) -> dict:
+    """Steps through `steps` and records `names` at each communication point."""
+    record = {}
+    for h in steps:
+        unit.step(h)
+        record[round(unit.time, 9)] = unit.get(names)
+    return record
+
+
+def test_random_step_sizes_agree_with_fixed_steps_at_the_same_points():
+    names = ["fluid2.centroid_y", "fluid2.velocity_y", "kinetic_energy"]
+    coarse = runnable("falling_blob")
+    fixed = Unit("falling_blob")
+    fixed.start(coarse, stop=0.4)
+    grid = outputs_at(fixed, [0.05] * 8, names)
+    fixed.free(unload=False)
+
+    rng = random.Random(7)
+    steps = []
+    for _ in range(8):  # each 0.05 s interval cut into 1 to 4 random pieces
+        cuts = sorted(rng.uniform(0, 0.05) for _ in range(rng.randint(0, 3)))
+        edges = [0.0] + cuts + [0.05]
+        steps += [b - a for a, b in zip(edges, edges[1:]) if b - a > 1e-6]
+    varied = Unit("falling_blob")
+    varied.start(coarse, stop=0.4)
+    record = outputs_at(varied, steps, names)
+    varied.free(unload=False)
+    assert len(steps) > 8
+    for t, expected in grid.items():
+        got = record[t]
+        # Different internal steps: equal to the time-integration error, far below the change.
+        assert got[0] == pytest.approx(expected[0], abs=2e-3), t
+        assert got[1] == pytest.approx(expected[1], abs=5e-3 + 0.03 * abs(expected[1])), t
+        assert got[2] == pytest.approx(expected[2], rel=0.05), t
+    # The motion itself is much larger than those tolerances.
+    assert abs(grid[0.4][0] - 0.65) > 0.01
+
+
+def test_step_finished_returning_false_stops_early():
+    calls = []
+
+    def step_finished(time, _recorder):
+        calls.append(time)
+        return len(calls) < 3
+
+    result = simulate_fmu(fmu_path("falling_blob"), stop_time=1.0, output_interval=0.01,
+                          start_values=runnable("falling_blob"), step_finished=step_finished)
+    assert len(calls) == 3
+    assert result["time"][-1] == pytest.approx(0.03)
+
+
+def test_a_long_communication_step_is_sub_stepped():
+    unit = Unit("falling_blob")
+    unit.start(runnable("falling_blob"), stop=1.0)
+    unit.step(1.0)
+    steps, dt = unit.get(["solver.steps", "solver.dt"])
+    assert steps > 10 and dt < 0.1
+    assert math.isfinite(unit.get(["fluid2.centroid_y"])[0])
+    unit.free(unload=False)
