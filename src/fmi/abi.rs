@@ -959,3 +959,93 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     // SAFETY: see `status_of`.
     unsafe { status_of(c, "fmi2GetStringStatus", s, value, |_| None) }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// A logger with the fixed arguments of the "%s" call this unit makes.
+    unsafe extern "C" fn record(
+        environment: fmi2ComponentEnvironment,
+        _name: fmi2String,
+        _status: fmi2Status,
+        _category: fmi2String,
+        format: fmi2String,
+        message: fmi2String,
+    ) {
+        // SAFETY: the test passes a Mutex<Vec<String>> as the environment.
+        let log = unsafe { &*(environment as *const Mutex<Vec<String>>) };
+        let format = unsafe { CStr::from_ptr(format) }
+            .to_string_lossy()
+            .into_owned();
+        let message = unsafe { CStr::from_ptr(message) }
+            .to_string_lossy()
+            .into_owned();
+        log.lock().unwrap().push(format!("{format}|{message}"));
+    }
+
+    #[test]
+    fn a_panic_inside_a_call_becomes_fmi2error_and_a_log_line() {
+        let dir = std::env::temp_dir().join(format!("mpldd-abi-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text = std::fs::read_to_string("cases/falling_blob.toml").unwrap();
+        std::fs::write(dir.join(super::super::instance::SCENE_FILE), &text).unwrap();
+        let log = Mutex::new(Vec::<String>::new());
+        let callbacks = fmi2CallbackFunctions {
+            // SAFETY: on the platforms this unit supports, a variadic call whose
+            // arguments are the fixed ones reaches this function unchanged.
+            logger: Some(unsafe {
+                std::mem::transmute::<
+                    unsafe extern "C" fn(
+                        fmi2ComponentEnvironment,
+                        fmi2String,
+                        fmi2Status,
+                        fmi2String,
+                        fmi2String,
+                        fmi2String,
+                    ),
+                    fmi2CallbackLogger,
+                >(record)
+            }),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &log as *const _ as *mut c_void,
+        };
+        let name = CString::new("panics").unwrap();
+        let guid = CString::new(crate::model_description::guid(&text)).unwrap();
+        let location = CString::new(format!("file://{}", dir.display())).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                location.as_ptr(),
+                &callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        // SAFETY: c is the live instance just made.
+        let status = unsafe { with(c, "fmi2Test", |_| panic!("boom 100%")) };
+        assert_eq!(status, ERROR);
+        let component = unsafe { &*(c as *const Component) };
+        assert_eq!(
+            component.instance.state(),
+            super::super::state_machine::State::Error
+        );
+        let lines = log.lock().unwrap().clone();
+        assert!(
+            lines.iter().any(|l| l == "%s|fmi2Test: internal error: boom 100%; fmi2Reset or fmi2SetFMUstate to continue"),
+            "{lines:?}"
+        );
+        // SAFETY: c is live; reset then free it.
+        unsafe {
+            assert_eq!(fmi2Reset(c), 0);
+            fmi2FreeInstance(c);
+        }
+    }
+}
