@@ -16,7 +16,7 @@ from plot_observables import main as plot  # noqa: E402
 # Effects a scene may switch on that this build does not provide yet. The
 # unit refuses to run a scene with such an effect on (fmi2Error naming it);
 # the demo runs it with the effect off and says so.
-UNAVAILABLE = ["effects.surface_tension", "effects.contact_angle"]
+UNAVAILABLE = ["effects.contact_angle"]
 
 
 def main(fmu: str, out_dir: str) -> None:

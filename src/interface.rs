@@ -55,7 +55,7 @@ pub struct InterfaceGeometry {
     pub normal: Vec<Vector>,
     /// Per point: offset from the point to its interface plane's reference point, m
     /// (meaningful where `is_interface_point`).
-    plane_offset: Vec<Vector>,
+    pub(crate) plane_offset: Vec<Vector>,
     /// Per point: whether a neighbour of the other fluid lies within 1.5 δr.
     pub is_interface_point: Vec<bool>,
     /// Number of interface points.

@@ -23,6 +23,7 @@ pub mod scene;
 pub mod settings;
 pub mod shifting;
 pub mod simulation;
+pub mod surface_tension;
 pub mod time_step;
 pub mod variables;
 pub mod viscosity;

@@ -23,8 +23,11 @@ use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
 use crate::operators::Operators;
-use crate::points::PointCloud;
-use crate::settings::{InterfaceMean, Numerics};
+use crate::points::{PointCloud, DISPERSED};
+use crate::settings::{
+    InterfaceMean, Numerics, PressureGuess, SurfaceTension, SurfaceTensionModel,
+};
+use crate::surface_tension::InterfaceTension;
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
 
@@ -77,6 +80,7 @@ impl PressureSolver {
         body: Vector,
         dt: Real,
         numerics: &Numerics,
+        surface: Option<SurfaceTerms>,
     ) -> SolveReport {
         let n = cloud.len();
         if n == 0 {
@@ -96,9 +100,13 @@ impl PressureSolver {
             fraction,
             dt,
             numerics.pressure_mean,
+            surface.and_then(|s| s.jump_in_equation()),
         );
         self.solution.clear();
         self.solution.extend_from_slice(&cloud.pressure);
+        if let Some(surface) = surface {
+            surface.apply_guess(neighbours, cloud, &mut self.solution);
+        }
         // Scale for an all-zero right-hand side: the pressure differences present.
         let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
         let q_max = self
@@ -170,6 +178,7 @@ impl PressureSolver {
         fraction: &PairFractions,
         dt: Real,
         mean: InterfaceMean,
+        jump: Option<&InterfaceTension>,
     ) {
         let n = cloud.len();
         let offsets = &self.boundary_offset;
@@ -202,6 +211,10 @@ impl PressureSolver {
                     } else {
                         cols[k + 1] = boundary[j - n].source;
                         b += c * offsets[j - n];
+                    }
+                    if let Some(jump) = jump {
+                        // p_j − p_i − J_ij across the interface (Young–Laplace).
+                        b -= c * jump.pair_jump(cloud, boundary, i, j);
                     }
                     vals[k + 1] = -c;
                 }
@@ -236,19 +249,22 @@ impl PressureSolver {
         dt: Real,
         mean: InterfaceMean,
         fraction: &PairFractions,
+        surface: Option<SurfaceTerms>,
         velocity: &mut [Vector],
     ) {
         let offsets = &self.boundary_offset;
+        let jump = surface.and_then(|s| s.jump_in_equation());
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
             *u -= dt
                 * pressure_acceleration(
-                    operators, neighbours, cloud, boundary, offsets, mean, fraction, i,
+                    operators, neighbours, cloud, boundary, offsets, mean, fraction, jump, i,
                 );
         });
     }
 }
 
-/// ∇p/ρ at fluid point i, m/s², with boundary pressures p_b = p_s + q_b.
+/// ∇p/ρ at fluid point i, m/s², with boundary pressures p_b = p_s + q_b and,
+/// with `jump`, the Young–Laplace jump taken out of each pair across the interface.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn pressure_acceleration(
@@ -259,6 +275,7 @@ pub fn pressure_acceleration(
     boundary_offset: &[Real],
     mean: InterfaceMean,
     fraction: &PairFractions,
+    jump: Option<&InterfaceTension>,
     i: usize,
 ) -> Vector {
     let n = cloud.len();
@@ -266,14 +283,60 @@ pub fn pressure_acceleration(
     let rho_i = cloud.density[i];
     let start = neighbours.offsets[i] as usize;
     operators.pair_gradient_at(neighbours, i, |pair, j| {
+        let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
         if j < n {
-            (cloud.pressure[j] - p_i)
+            (cloud.pressure[j] - p_i - surface)
                 * inverse_density_mean(mean, rho_i, cloud.density[j], fraction.get(i, pair - start))
         } else {
             let s = boundary[j - n].source as usize;
             let p_b = cloud.pressure[s] + boundary_offset[j - n];
-            (p_b - p_i)
+            (p_b - p_i - surface)
                 * inverse_density_mean(mean, rho_i, cloud.density[s], fraction.get(i, pair - start))
         }
     })
+}
+
+/// What surface tension brings to the pressure solve.
+#[derive(Clone, Copy)]
+pub struct SurfaceTerms<'a> {
+    /// Curvature and jumps of this step.
+    pub tension: &'a InterfaceTension,
+    /// The model's settings.
+    pub settings: SurfaceTension,
+    /// δr, m (for the printed guess).
+    pub spacing: Real,
+}
+
+impl<'a> SurfaceTerms<'a> {
+    /// The jumps, when the model puts them in the pressure equation.
+    fn jump_in_equation(self) -> Option<&'a InterfaceTension> {
+        (self.settings.model == SurfaceTensionModel::Jump).then_some(self.tension)
+    }
+
+    /// The initial guess at interface points of fluid 2 (method.md: selectable).
+    fn apply_guess(self, neighbours: &Neighbours, cloud: &PointCloud, guess: &mut [Real]) {
+        let n = cloud.len();
+        for (i, guess_i) in guess.iter_mut().enumerate() {
+            if cloud.phase[i] != DISPERSED || self.tension.jump[i] == 0.0 {
+                continue;
+            }
+            match self.settings.initial_guess {
+                PressureGuess::None => {}
+                PressureGuess::Printed => {
+                    *guess_i += self.settings.sigma * self.spacing / cloud.density[i]
+                }
+                PressureGuess::YoungLaplace => {
+                    let (sum, count) = neighbours
+                        .of(i)
+                        .iter()
+                        .map(|&j| j as usize)
+                        .filter(|&j| j < n && cloud.phase[j] != DISPERSED)
+                        .fold((0.0, 0usize), |(s, c), j| (s + cloud.pressure[j], c + 1));
+                    if count > 0 {
+                        *guess_i = sum / count as Real + self.tension.jump[i];
+                    }
+                }
+            }
+        }
+    }
 }

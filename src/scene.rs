@@ -258,6 +258,12 @@ pub struct OutputSpec {
 pub struct SurfaceTensionSpec {
     /// Surface tension coefficient σ, N/m.
     pub sigma: Real,
+    /// "jump" (Young–Laplace jump in the pressure equation) or "csf".
+    #[serde(default)]
+    pub model: crate::settings::SurfaceTensionModel,
+    /// "young_laplace", "none" or "printed".
+    #[serde(default)]
+    pub initial_guess: crate::settings::PressureGuess,
 }
 
 /// The dynamic contact angle model's parameters (method.md, Eq. 11–16).
@@ -379,6 +385,14 @@ impl Scene {
             fluids: [self.fluid1, self.fluid2],
             gravity: Vector::from(self.gravity),
             body_acceleration: Vector::from(self.body_acceleration),
+            surface_tension: match (&self.surface_tension, self.effects.surface_tension) {
+                (Some(st), true) => Some(crate::settings::SurfaceTension {
+                    sigma: st.sigma,
+                    model: st.model,
+                    initial_guess: st.initial_guess,
+                }),
+                _ => None,
+            },
         }
     }
 
@@ -453,13 +467,6 @@ impl Scene {
     pub fn try_build(&self) -> Result<Simulation, SceneError> {
         crate::variables::check_bounds(self)?;
         self.validate()?;
-        if self.effects.surface_tension {
-            return Err(error(
-                "effects.surface_tension",
-                "surface tension is not available in this build of mpldd yet; \
-                 set effects.surface_tension = false to run the scene without it",
-            ));
-        }
         if self.effects.contact_angle {
             return Err(error(
                 "effects.contact_angle",

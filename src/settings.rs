@@ -110,6 +110,44 @@ impl Numerics {
     }
 }
 
+/// How surface tension enters the step (method.md, "Surface tension").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceTensionModel {
+    /// The Young–Laplace jump σκ imposed across each interface pair in the
+    /// pressure equation and the pressure gradient (ghost-fluid reading): a
+    /// droplet at rest is in exact discrete balance.
+    #[default]
+    Jump,
+    /// Continuum surface force σκ∇χ per volume in the prediction (the paper's
+    /// Eq. 9 in its dimensionally consistent reading).
+    Csf,
+}
+
+/// The pressure solve's initial guess at interface points of fluid 2.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureGuess {
+    /// The previous pressure (the default: fewest iterations, measured).
+    #[default]
+    None,
+    /// The mean pressure of the point's fluid-1 neighbours plus σκ.
+    YoungLaplace,
+    /// The previous pressure plus σδr/ρ_i (Eq. 8 as printed).
+    Printed,
+}
+
+/// Surface tension of the fluid 1 – fluid 2 interface.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SurfaceTension {
+    /// Surface tension coefficient σ, N/m.
+    pub sigma: Real,
+    /// How it enters the step.
+    pub model: SurfaceTensionModel,
+    /// The pressure solve's initial guess.
+    pub initial_guess: PressureGuess,
+}
+
 /// Everything physical about a run: the two fluids and the body forces.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Physics {
@@ -119,6 +157,8 @@ pub struct Physics {
     pub gravity: Vector,
     /// Extra body acceleration a(t), m/s² (an FMI input; constant in a scene).
     pub body_acceleration: Vector,
+    /// Surface tension, when the scene has it switched on.
+    pub surface_tension: Option<SurfaceTension>,
 }
 
 impl Physics {

@@ -9,7 +9,7 @@ use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::pressure::PressureSolver;
-use crate::settings::{Numerics, Physics, ViscosityScheme};
+use crate::settings::{Numerics, Physics, SurfaceTensionModel, ViscosityScheme};
 use crate::shifting;
 use crate::time_step::{self, TimeStepLimits};
 use crate::viscosity::{self, ImplicitViscosity};
@@ -185,6 +185,8 @@ struct Workspace {
     acceleration: Vec<Vector>,
     predicted: Vec<Vector>,
     shift: Vec<Vector>,
+    /// Curvature and Young–Laplace jumps (scenes with surface tension).
+    tension: crate::surface_tension::InterfaceTension,
     /// The one sparse-matrix buffer, lent to the viscous and the pressure solve in turn.
     matrix: crate::linear_solver::CsrMatrix,
 }
@@ -344,6 +346,12 @@ impl Simulation {
         &self.work.neighbours
     }
 
+    /// Interface curvature κ of the last step at points with a neighbour of the
+    /// other fluid, 1/m (0 elsewhere; empty without surface tension).
+    pub fn curvature(&self) -> &[Real] {
+        &self.work.tension.curvature
+    }
+
     /// The boundary points of the last step.
     pub fn boundary_points(&self) -> &[BoundaryPoint] {
         &self.work.boundary
@@ -419,6 +427,24 @@ impl Simulation {
             &w.boundary,
             spacing,
         );
+        let surface_tension = self.physics.surface_tension.filter(|s| s.sigma > 0.0);
+        if let Some(st) = &surface_tension {
+            w.tension.update(
+                st,
+                &w.interface,
+                &w.operators,
+                &w.neighbours,
+                &self.cloud,
+                &w.boundary,
+                radius,
+            );
+        }
+        let surface = surface_tension.map(|settings| crate::pressure::SurfaceTerms {
+            tension: &w.tension,
+            settings,
+            spacing,
+        });
+        let csf = surface.filter(|s| s.settings.model == SurfaceTensionModel::Csf);
 
         timings.interface = clock.lap();
 
@@ -460,6 +486,15 @@ impl Simulation {
                     &w.interface.fraction,
                     &mut w.acceleration,
                 );
+                if let Some(csf) = csf {
+                    csf.tension.add_csf_acceleration(
+                        &w.operators,
+                        &w.neighbours,
+                        &self.cloud,
+                        &w.boundary,
+                        &mut w.acceleration,
+                    );
+                }
                 w.predicted
                     .par_iter_mut()
                     .zip(self.cloud.velocity.par_iter())
@@ -490,6 +525,22 @@ impl Simulation {
                         residual: report.relative_residual,
                     });
                 }
+                if let Some(csf) = csf {
+                    // The surface force after the implicit viscous step (split).
+                    w.acceleration.clear();
+                    w.acceleration.resize(n, Vector::zeros());
+                    csf.tension.add_csf_acceleration(
+                        &w.operators,
+                        &w.neighbours,
+                        &self.cloud,
+                        &w.boundary,
+                        &mut w.acceleration,
+                    );
+                    w.predicted
+                        .par_iter_mut()
+                        .zip(w.acceleration.par_iter())
+                        .for_each(|(ustar, acc)| *ustar += dt * acc);
+                }
             }
         }
 
@@ -516,6 +567,7 @@ impl Simulation {
             body,
             dt,
             &self.numerics,
+            surface,
         );
         std::mem::swap(&mut w.matrix, &mut self.pressure.matrix);
         if !solve.converged {
@@ -537,6 +589,7 @@ impl Simulation {
             dt,
             self.numerics.pressure_mean,
             &w.interface.fraction,
+            surface,
             &mut w.predicted,
         );
         std::mem::swap(&mut self.cloud.velocity, &mut w.predicted);

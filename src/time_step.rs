@@ -1,4 +1,4 @@
-//! The adaptive time step: Δt = min(CFL, body force, viscous, next communication point).
+//! The adaptive time step: Δt = min(CFL, body force, viscous, capillary, next communication point).
 
 use crate::math::Real;
 use crate::points::PointCloud;
@@ -15,6 +15,8 @@ pub enum TimeStepLimits {
     BodyForce,
     /// Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity).
     Viscous,
+    /// Δt ≤ √(ρ̄ δr³ / (2πσ)) (capillary waves; scenes with surface tension).
+    Capillary,
     /// The configured largest step.
     Maximum,
     /// The time left to the requested end time.
@@ -58,6 +60,13 @@ pub fn limits(
                 TimeStepLimits::Viscous,
             );
         }
+    }
+    if let Some(st) = physics.surface_tension.filter(|s| s.sigma > 0.0) {
+        let mean_density = 0.5 * (physics.fluids[0].density + physics.fluids[1].density);
+        consider(
+            (mean_density * spacing.powi(3) / (2.0 * std::f64::consts::PI * st.sigma)).sqrt(),
+            TimeStepLimits::Capillary,
+        );
     }
     consider(numerics.max_time_step, TimeStepLimits::Maximum);
     best

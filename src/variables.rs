@@ -5,7 +5,7 @@
 
 use crate::math::Real;
 use crate::scene::{ContactAngleSpec, Scene, SceneError, SurfaceTensionSpec};
-use crate::settings::ViscosityScheme;
+use crate::settings::{PressureGuess, SurfaceTensionModel, ViscosityScheme};
 
 /// FMI base type of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -176,9 +176,11 @@ fn type_error(variable: Variable, value: &Value) -> SceneError {
 }
 
 fn surface_tension(scene: &mut Scene) -> &mut SurfaceTensionSpec {
-    scene
-        .surface_tension
-        .get_or_insert(SurfaceTensionSpec { sigma: 0.0 })
+    scene.surface_tension.get_or_insert(SurfaceTensionSpec {
+        sigma: 0.0,
+        model: Default::default(),
+        initial_guess: Default::default(),
+    })
 }
 
 fn contact_angle(scene: &mut Scene) -> &mut ContactAngleSpec {
@@ -205,6 +207,31 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::AccelerationY => Value::Real(scene.body_acceleration[1]),
         V::EffectsSurfaceTension => Value::Boolean(scene.effects.surface_tension),
         V::Sigma => Value::Real(scene.surface_tension.as_ref().map_or(0.0, |s| s.sigma)),
+        V::SurfaceTensionModel => Value::String(
+            match scene
+                .surface_tension
+                .as_ref()
+                .map(|s| s.model)
+                .unwrap_or_default()
+            {
+                SurfaceTensionModel::Jump => "jump",
+                SurfaceTensionModel::Csf => "csf",
+            }
+            .into(),
+        ),
+        V::SurfaceTensionInitialGuess => Value::String(
+            match scene
+                .surface_tension
+                .as_ref()
+                .map(|s| s.initial_guess)
+                .unwrap_or_default()
+            {
+                PressureGuess::None => "none",
+                PressureGuess::YoungLaplace => "young_laplace",
+                PressureGuess::Printed => "printed",
+            }
+            .into(),
+        ),
         V::EffectsContactAngle => Value::Boolean(scene.effects.contact_angle),
         V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
         V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
@@ -305,6 +332,31 @@ pub fn set_scene_value(
         V::AccelerationY => scene.body_acceleration[1] = real()?,
         V::EffectsSurfaceTension => scene.effects.surface_tension = boolean()?,
         V::Sigma => surface_tension(scene).sigma = real()?,
+        V::SurfaceTensionModel => {
+            surface_tension(scene).model = match text()?.as_str() {
+                "jump" => SurfaceTensionModel::Jump,
+                "csf" => SurfaceTensionModel::Csf,
+                other => {
+                    return Err(SceneError {
+                        field: info.name.into(),
+                        message: format!("'{other}' is neither 'jump' nor 'csf'"),
+                    })
+                }
+            }
+        }
+        V::SurfaceTensionInitialGuess => {
+            surface_tension(scene).initial_guess = match text()?.as_str() {
+                "none" => PressureGuess::None,
+                "young_laplace" => PressureGuess::YoungLaplace,
+                "printed" => PressureGuess::Printed,
+                other => {
+                    return Err(SceneError {
+                        field: info.name.into(),
+                        message: format!("'{other}' is none of 'none', 'young_laplace', 'printed'"),
+                    })
+                }
+            }
+        }
         V::EffectsContactAngle => scene.effects.contact_angle = boolean()?,
         V::ContactAngleAdvancing => contact_angle(scene).advancing = real()?,
         V::ContactAngleReceding => contact_angle(scene).receding = real()?,

@@ -170,6 +170,7 @@ fn run(args: RunArgs) -> Result<(), String> {
     if !(stop > 0.0 && stop.is_finite()) {
         return Err(format!("--until: {stop} must be a positive time"));
     }
+    let with_jump = Variable::Fluid2PressureJump.applies_to(&scene);
     let columns: Vec<&str> = measured_names()
         .into_iter()
         .filter(|name| Variable::by_name(name).is_some_and(|v| v.applies_to(&scene)))
@@ -204,7 +205,10 @@ fn run(args: RunArgs) -> Result<(), String> {
             sim.numerics.particle_spacing
         );
     }
-    write_row(&mut out, &sim.install(Observables::measure))?;
+    write_row(
+        &mut out,
+        &sim.install(|s| Observables::measure_with(s, with_jump)),
+    )?;
     let started = Instant::now();
     let mut last_report = Instant::now();
     let step = scene.experiment.output_step;
@@ -222,7 +226,10 @@ fn run(args: RunArgs) -> Result<(), String> {
             true
         })
         .map_err(|e| format!("\nstopped: {e}"))?;
-        write_row(&mut out, &sim.install(Observables::measure))?;
+        write_row(
+            &mut out,
+            &sim.install(|s| Observables::measure_with(s, with_jump)),
+        )?;
         if target >= stop {
             break;
         }

@@ -344,13 +344,7 @@ impl Instance {
     /// The outputs of `simulation` now, measured in its own thread pool.
     fn measure(&self, simulation: &Simulation) -> Observables {
         let with_jump = Variable::Fluid2PressureJump.applies_to(&self.base);
-        simulation.install(|s| {
-            let mut o = Observables::measure(s);
-            if with_jump {
-                o.pressure_jump = observables::pressure_jump(s);
-            }
-            o
-        })
+        simulation.install(|s| Observables::measure_with(s, with_jump))
     }
 
     /// fmi2ExitInitializationMode: checks every parameter (the error names

@@ -86,6 +86,15 @@ impl Observables {
         o
     }
 
+    /// Measures `simulation` now, with the pressure jump where `with_pressure_jump`.
+    pub fn measure_with(simulation: &Simulation, with_pressure_jump: bool) -> Observables {
+        let mut o = Observables::measure(simulation);
+        if with_pressure_jump {
+            o.pressure_jump = pressure_jump(simulation);
+        }
+        o
+    }
+
     /// The value of output `variable`; None for a variable that is not an
     /// output or that this build does not measure.
     pub fn value(&self, variable: Variable) -> Option<Real> {

@@ -22,7 +22,7 @@ CONTRACT_SCENES = ["rising_bubble", "square_droplet", "sessile_droplet",
 
 # Effects a scene may switch on that this build does not provide yet: the
 # unit refuses them at fmi2ExitInitializationMode, so runs switch them off.
-UNAVAILABLE = ["effects.surface_tension", "effects.contact_angle"]
+UNAVAILABLE = ["effects.contact_angle"]
 
 # A spacing per scene at which a short run takes well under a second.
 COARSE = {

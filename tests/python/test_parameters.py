@@ -34,6 +34,19 @@ def test_densities_gravity_and_spacing_change_the_result():
     assert implicit["solver.steps"] != base["solver.steps"]
 
 
+def test_sigma_changes_the_result():
+    def jump(sigma):
+        result = simulate_fmu(fmu_path("static_droplet"), stop_time=0.1, output_interval=0.05,
+                              start_values={"numerics.particle_spacing": 0.025, "sigma": sigma})
+        radius = math.sqrt(result["fluid2.area"][-1] / math.pi)
+        return result["fluid2.pressure_jump"][-1], radius
+
+    single, radius = jump(1.0)
+    double, _ = jump(2.0)
+    assert single == pytest.approx(1.0 / radius, rel=0.05)  # Young–Laplace, 2D: σ/R
+    assert double == pytest.approx(2.0 * single, rel=0.05)
+
+
 def test_an_input_changes_the_result_between_steps():
     unit = Unit(SCENE)
     unit.start(runnable(SCENE), stop=1.0)

@@ -20,14 +20,14 @@ def test_runs_each_scene_with_its_defaults(scene):
     assert result["solver.steps"][-1] > 0
 
 
-@pytest.mark.parametrize("scene", ["rising_bubble", "square_droplet", "static_droplet"])
+@pytest.mark.parametrize("scene", ["sessile_droplet", "droplet_spreading"])
 def test_a_scene_with_an_unavailable_effect_is_refused_with_its_name(scene):
     messages = []
     with pytest.raises(Exception):
         simulate_fmu(fmu_path(scene), stop_time=0.05,
                      logger=lambda *args: messages.append(args[-1]))
     text = "\n".join(str(m) for m in messages)
-    assert "effects.surface_tension" in text, text
+    assert "effects.contact_angle" in text, text
 
 
 def test_stop_time_that_is_not_a_multiple_of_the_step():

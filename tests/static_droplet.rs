@@ -1,0 +1,56 @@
+//! Case 5 at coarse resolution: a circular droplet at rest (R = 0.25 m,
+//! σ = 1 N/m, 12 points per radius). The Laplace pressure σ/R and small,
+//! non-growing spurious currents (method.md, "Surface tension").
+
+use mpldd::observables::Observables;
+use mpldd::scene::Scene;
+use std::path::Path;
+
+fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
+    let mut scene = Scene::from_file(Path::new("cases/static_droplet.toml")).unwrap();
+    scene
+        .set("fluid2.density", &density_ratio.to_string())
+        .unwrap();
+    let mut sim = scene.try_build().unwrap();
+    let mut jumps = Vec::new();
+    let mut speeds = Vec::new();
+    for _ in 0..steps {
+        sim.step(f64::INFINITY).unwrap();
+        let o = sim.install(|s| Observables::measure_with(s, true));
+        jumps.push(o.pressure_jump);
+        speeds.push(o.max_speed);
+    }
+    let o = sim.install(Observables::measure);
+    let radius = (o.area / std::f64::consts::PI).sqrt();
+    (jumps, speeds, radius, sim.time)
+}
+
+#[test]
+fn laplace_pressure_and_spurious_currents_at_density_ratio_1() {
+    let (jumps, speeds, radius, time) = run(1.0, 300);
+    let sigma = 1.0;
+    let expected = sigma / radius;
+    let late = &jumps[200..];
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    let error = (mean - expected) / expected;
+    // Capillary velocity scale √(σ/(ρR)).
+    let scale = (sigma / (1.0 * radius)).sqrt();
+    let early_max = speeds[100..200].iter().cloned().fold(0.0, f64::max) / scale;
+    let late_max = speeds[200..].iter().cloned().fold(0.0, f64::max) / scale;
+    println!(
+        "static droplet, ratio 1, {} steps to t = {time:.3} s: Δp = {mean:.4} Pa vs σ/R = {expected:.4} ({:+.2} %), \
+         spurious max|u|/√(σ/ρR) = {early_max:.2e} (steps 100-200), {late_max:.2e} (200-300)",
+        speeds.len(),
+        100.0 * error
+    );
+    assert!(
+        error.abs() < 0.02,
+        "Laplace pressure off by {:.2} %",
+        100.0 * error
+    );
+    assert!(late_max < 5e-3, "spurious currents {late_max:.2e}");
+    assert!(
+        late_max <= 1.2 * early_max,
+        "spurious currents grow: {early_max:.2e} -> {late_max:.2e}"
+    );
+}
