@@ -15,7 +15,7 @@ pub enum TimeStepLimits {
     BodyForce,
     /// Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity).
     Viscous,
-    /// Δt ≤ √(ρ̄ δr³ / (2πσ)) (capillary waves; scenes with surface tension).
+    /// Δt ≤ √(ρ_min δr³ / (2πσ)) (capillary waves; scenes with surface tension).
     Capillary,
     /// The configured largest step.
     Maximum,
@@ -62,9 +62,11 @@ pub fn limits(
         }
     }
     if let Some(st) = physics.surface_tension.filter(|s| s.sigma > 0.0) {
-        let mean_density = 0.5 * (physics.fluids[0].density + physics.fluids[1].density);
+        // With the lighter fluid's density, not the mean of method.md: at
+        // density ratio 1000 the mean let the light fluid run away (docs/method.md).
+        let density = physics.fluids[0].density.min(physics.fluids[1].density);
         consider(
-            (mean_density * spacing.powi(3) / (2.0 * std::f64::consts::PI * st.sigma)).sqrt(),
+            (density * spacing.powi(3) / (2.0 * std::f64::consts::PI * st.sigma)).sqrt(),
             TimeStepLimits::Capillary,
         );
     }

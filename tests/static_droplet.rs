@@ -54,3 +54,36 @@ fn laplace_pressure_and_spurious_currents_at_density_ratio_1() {
         "spurious currents grow: {early_max:.2e} -> {late_max:.2e}"
     );
 }
+
+#[test]
+fn laplace_pressure_at_density_ratio_1000() {
+    let (jumps, speeds, radius, time) = run(1000.0, 300);
+    let expected = 1.0 / radius;
+    let late = &jumps[200..];
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    let error = (mean - expected) / expected;
+    let early_max = speeds[100..200].iter().cloned().fold(0.0, f64::max);
+    let late_max = speeds[200..].iter().cloned().fold(0.0, f64::max);
+    // In units of the light fluid's capillary speed √(σ/(ρ₁R)) and the droplet's √(σ/(ρ₂R)).
+    let light = (1.0 / radius).sqrt();
+    let heavy = (1.0 / (1000.0 * radius)).sqrt();
+    println!(
+        "static droplet, ratio 1000, {} steps to t = {time:.3} s: Δp = {mean:.4} Pa vs σ/R = {expected:.4} ({:+.2} %), \
+         max|u| = {late_max:.3e} m/s (steps 200-300; {early_max:.3e} in 100-200) = {:.2e} of √(σ/ρ₁R), {:.2e} of √(σ/ρ₂R)",
+        speeds.len(),
+        100.0 * error,
+        late_max / light,
+        late_max / heavy
+    );
+    assert!(
+        error.abs() < 0.03,
+        "Laplace pressure off by {:.2} %",
+        100.0 * error
+    );
+    // Bounded over these 300 steps; over 1600 they grow to ~0.6 m/s (docs/validation.md):
+    // the ratio-1000 droplet does not yet meet case 5's target.
+    assert!(
+        late_max / light < 0.05,
+        "spurious currents {late_max:.2e} m/s"
+    );
+}
