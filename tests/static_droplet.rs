@@ -6,10 +6,15 @@ use mpldd::observables::Observables;
 use mpldd::scene::Scene;
 use std::path::Path;
 
+/// The droplet at `density_ratio`, with fluid 2's viscosity scaled alike (equal
+/// kinematic viscosities, so the droplet's Laplace number σρR/μ² is the same).
 fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
     let mut scene = Scene::from_file(Path::new("cases/static_droplet.toml")).unwrap();
     scene
         .set("fluid2.density", &density_ratio.to_string())
+        .unwrap();
+    scene
+        .set("fluid2.viscosity", &(0.1 * density_ratio).to_string())
         .unwrap();
     let mut sim = scene.try_build().unwrap();
     let mut jumps = Vec::new();
@@ -80,10 +85,12 @@ fn laplace_pressure_at_density_ratio_1000() {
         "Laplace pressure off by {:.2} %",
         100.0 * error
     );
-    // Bounded over these 300 steps; over 1600 they grow to ~0.6 m/s (docs/validation.md):
-    // the ratio-1000 droplet does not yet meet case 5's target.
     assert!(
-        late_max / light < 0.05,
+        late_max / light < 5e-3,
         "spurious currents {late_max:.2e} m/s"
+    );
+    assert!(
+        late_max <= 1.2 * early_max,
+        "spurious currents grow: {early_max:.2e} -> {late_max:.2e}"
     );
 }
