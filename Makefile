@@ -4,7 +4,7 @@ CARGO ?= cargo
 SCENES := $(wildcard cases/*.toml)
 PYTHON := .venv/bin/python
 
-.PHONY: all build fmu test test-rust test-python demo lint bench profile clean
+.PHONY: all build fmu test test-rust test-python demo validate lint bench profile clean
 
 all: build
 
@@ -32,6 +32,11 @@ test-python: fmu .venv/ready
 ## under fmpy.simulate_fmu, writing a CSV of its outputs and a PNG plot to out/.
 demo: fmu .venv/ready
 	$(PYTHON) scripts/demo.py target/fmu/rising_bubble.fmu out
+
+## Full-resolution validation of the surface-tension cases through their FMUs:
+## writes docs/validation.md and docs/validation/*.png (about 15 minutes).
+validate: fmu .venv/ready
+	$(PYTHON) scripts/validate.py
 
 ## The Python environment of the demo and the FMPy tests.
 .venv/ready: requirements.txt

@@ -31,5 +31,37 @@ fn step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step);
+/// What surface tension costs per step: the Hysing case 1 scene with the
+/// effect on and off (same points, same fluids), and a one-fluid box with the
+/// effect on but no interface, which must cost what it costs with it off.
+fn surface_tension(c: &mut Criterion) {
+    let mut group = c.benchmark_group("surface_tension_step");
+    group.sample_size(10);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/rising_bubble.toml");
+    for (label, on, one_fluid) in [
+        ("bubble_on", true, false),
+        ("bubble_off", false, false),
+        ("no_interface_on", true, true),
+        ("no_interface_off", false, true),
+    ] {
+        let mut scene = Scene::from_file(std::path::Path::new(path)).expect("scene");
+        scene
+            .set("numerics.particle_spacing", "0.01")
+            .expect("spacing");
+        scene
+            .set("effects.surface_tension", if on { "true" } else { "false" })
+            .expect("switch");
+        if one_fluid {
+            scene.regions.truncate(1);
+        }
+        let mut sim = scene.try_build().expect("build");
+        for _ in 0..5 {
+            sim.step(f64::INFINITY).expect("warm-up step");
+        }
+        group.bench_function(label, |b| b.iter(|| sim.step(0.002).expect("step")));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step, surface_tension);
 criterion_main!(benches);

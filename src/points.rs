@@ -75,12 +75,18 @@ impl PointCloud {
 }
 
 /// Cell-centred lattice points of spacing `spacing` filling the box
-/// [min, max]: x = min + (k + ½)·δr along each axis.
+/// [min, max]: x = min + g/2 + (k + ½)·δr along each axis, where g is what is
+/// left of the box after a whole number of spacings (so a spacing that does
+/// not divide the box leaves the same gap at both walls, not one gap at one).
 pub fn lattice(min: &Vector, max: &Vector, spacing: Real) -> Vec<Vector> {
     use crate::math::DIM;
     let mut counts = [0usize; DIM];
     for a in 0..DIM {
         counts[a] = (((max[a] - min[a]) / spacing) + 1e-9).floor().max(0.0) as usize;
+    }
+    let mut gap = [0.0; DIM];
+    for a in 0..DIM {
+        gap[a] = 0.5 * ((max[a] - min[a]) - counts[a] as Real * spacing).max(0.0);
     }
     let total: usize = counts.iter().product();
     let mut out = Vec::with_capacity(total);
@@ -88,7 +94,7 @@ pub fn lattice(min: &Vector, max: &Vector, spacing: Real) -> Vec<Vector> {
     for _ in 0..total {
         let mut x = Vector::zeros();
         for a in 0..DIM {
-            x[a] = min[a] + (index[a] as Real + 0.5) * spacing;
+            x[a] = min[a] + gap[a] + (index[a] as Real + 0.5) * spacing;
         }
         out.push(x);
         for a in 0..DIM {

@@ -1,0 +1,334 @@
+"""Validation of the surface-tension cases through their FMUs (fmpy.simulate_fmu),
+each at two or three resolutions, against the references of cases.md. Writes
+docs/validation.md and PNG plots under docs/validation/.
+
+    python scripts/validate.py [--quick]
+
+Every number in the page is measured by this run on this machine.
+"""
+import math
+import re
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+from fmpy import simulate_fmu
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+FMU = ROOT / "target" / "fmu"
+DOCS = ROOT / "docs"
+PLOTS = DOCS / "validation"
+REFERENCE = ROOT.parent / "shared" / "reference" / "hysing"
+QUICK = "--quick" in sys.argv
+
+# cases.md, case 2 (MooNMD column) and case 1 (Lamb).
+HYSING = {1: dict(y3=1.0817, vmax=0.2417, cmin=0.9013, series="c1g3l4"),
+          2: dict(y3=1.1376, vmax=0.2502, series="c2g3l4")}
+T4 = 1.2988
+
+
+def run(scene, stop, interval, values, vtk=None):
+    """Simulates a scene's FMU; returns the result and the wall time."""
+    values = dict(values)
+    if vtk:
+        values["output.vtk_dir"] = vtk
+        values["output.vtk_interval"] = stop
+    started = time.perf_counter()
+    result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
+                          start_values=values)
+    return result, time.perf_counter() - started
+
+
+def stopped_early(result, stop):
+    """The time a run reached, if fmi2DoStep discarded a step before `stop`
+    (FMPy then returns what it recorded); None when it reached the end."""
+    reached = result["time"][-1]
+    return reached if reached < stop - 1e-9 else None
+
+
+def rate(result, wall):
+    """Point-steps per second."""
+    return result["solver.points"][-1] * result["solver.steps"][-1] / wall
+
+
+def last_points(directory):
+    """Positions and phases of the last ParaView file in `directory`."""
+    files = sorted(Path(directory).glob("*.vtp"))
+    text = files[-1].read_text()
+    arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", text, re.S)
+    points = np.array(arrays[0].split(), float).reshape(-1, 3)
+    phase = np.array(arrays[4].split(), int)
+    return points, phase
+
+
+def reference_series(name):
+    path = REFERENCE / f"{name}.txt"
+    return np.loadtxt(path) if path.exists() else None
+
+
+def hysing(case, spacings):
+    ref = HYSING[case]
+    values = {} if case == 1 else {"fluid2.density": 1.0, "fluid2.viscosity": 0.1, "sigma": 1.96}
+    series = reference_series(ref["series"])
+    rows, runs = [], []
+    for dr in spacings:
+        vtk = tempfile.mkdtemp(prefix="mpldd-vtk-")
+        try:
+            result, wall = run("rising_bubble", 3.0, 0.01, {**values, "numerics.particle_spacing": dr}, vtk)
+            points, phase = last_points(vtk)
+        except Exception as error:  # a run that stops is a result too
+            rows.append(f"| {dr:g} | – | – | – | – | – | – | – | stopped: {error} |")
+            continue
+        finally:
+            shutil.rmtree(vtk, ignore_errors=True)
+        reached = stopped_early(result, 3.0)
+        if reached is not None:
+            rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+                        f"{wall:.1f} | – | – | – | – | stopped at t = {reached:.3f} s: fmi2Discard, "
+                        "the pressure solve diverged |")
+            continue
+        t, y, v, c = (result["time"], result["fluid2.centroid_y"], result["fluid2.velocity_y"],
+                      result["fluid2.circularity"])
+        y3, vmax, cmin = y[-1], v.max(), c.min()
+        e_y3 = 100 * (y3 - ref["y3"]) / ref["y3"]
+        e_v = 100 * (vmax - ref["vmax"]) / ref["vmax"]
+        e_c = 100 * (cmin - ref["cmin"]) / ref["cmin"] if "cmin" in ref else float("nan")
+        if series is not None:
+            mask = t >= 0.1
+            ry = np.interp(t[mask], series[:, 0], series[:, 3])
+            rv = np.interp(t[mask], series[:, 0], series[:, 4])
+            mean_y = 100 * np.mean(np.abs(y[mask] - ry) / ry)
+            mean_v = 100 * np.mean(np.abs(v[mask] - rv) / np.abs(rv))
+        else:
+            mean_y = mean_v = float("nan")
+        points_n = int(result["solver.points"][-1])
+        steps = int(result["solver.steps"][-1])
+        circularity = f"{cmin:.4f} ({e_c:+.1f} %)" if "cmin" in ref else f"{cmin:.4f}"
+        rows.append(f"| {dr:g} | {points_n} | {steps} | {wall:.1f} | {rate(result, wall):.2e} | "
+                    f"{y3:.4f} ({e_y3:+.2f} %) | {vmax:.4f} ({e_v:+.2f} %) | {circularity} | "
+                    f"{mean_y:.2f} % / {mean_v:.2f} % |")
+        runs.append((dr, result, points, phase, wall))
+    # Plots: y_c, v_c, circularity against the series; the shape at t = 3.
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for dr, result, *_ in runs:
+        for ax, name in zip(axes, ["fluid2.centroid_y", "fluid2.velocity_y", "fluid2.circularity"]):
+            ax.plot(result["time"], result[name], label=f"δr = {dr:g}", lw=1.2)
+    if series is not None:
+        for ax, column in zip(axes, [3, 4, 2]):
+            ax.plot(series[:, 0], series[:, column], "k--", lw=1, label="MooNMD")
+    for ax, title in zip(axes, ["centroid y_c [m]", "rise velocity v_c [m/s]", "circularity"]):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"Hysing case {case}")
+    fig.tight_layout()
+    fig.savefig(PLOTS / f"hysing_case{case}.png", dpi=100)
+    plt.close(fig)
+    if runs:
+        dr, _, points, phase, _ = runs[-1]
+        fig, ax = plt.subplots(figsize=(4.5, 6))
+        ax.scatter(points[phase == 2, 0], points[phase == 2, 1], s=2, c="tab:red", label=f"fluid 2, δr = {dr:g}")
+        shape = REFERENCE / f"{ref['series']}s.txt"
+        if shape.exists():
+            s = np.loadtxt(shape)
+            ax.plot(s[:, 0], s[:, 1], "k.", ms=1.5, label="MooNMD")
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0.5, 1.6)
+        ax.set_aspect("equal")
+        ax.legend(fontsize=8, loc="lower center")
+        ax.set_title(f"Hysing case {case}: shape at t = 3")
+        fig.tight_layout()
+        fig.savefig(PLOTS / f"hysing_case{case}_shape.png", dpi=100)
+        plt.close(fig)
+    return rows, runs
+
+
+def static_droplet(spacings, ratio):
+    rows = []
+    for dr in spacings:
+        values = {"numerics.particle_spacing": dr, "fluid2.density": ratio, "fluid2.viscosity": 0.1 * ratio}
+        result, wall = run("static_droplet", 1.0, 0.01, values)
+        reached = stopped_early(result, 1.0)
+        if reached is not None:
+            rows.append(f"| {ratio:g} | {dr:g} | {int(result['solver.points'][-1])} | "
+                        f"{int(result['solver.steps'][-1])} | {wall:.1f} | – | – | – | – | "
+                        f"stopped at t = {reached:.3f} s (fmi2Discard) |")
+            continue
+        radius = math.sqrt(result["fluid2.area"][-1] / math.pi)
+        late = result["time"] >= 0.5
+        jump = result["fluid2.pressure_jump"][late].mean()
+        error = 100 * (jump * radius - 1.0)
+        speed = result["max_speed"]
+        scale = math.sqrt(1.0 / (1.0 * radius))  # √(σ/(ρ₁R))
+        first = speed[(result["time"] >= 0.5) & (result["time"] < 0.75)].max() / scale
+        second = speed[result["time"] >= 0.75].max() / scale
+        rows.append(f"| {ratio:g} | {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+                    f"{wall:.1f} | {rate(result, wall):.2e} | {jump:.4f} | {1 / radius:.4f} | {error:+.2f} % | "
+                    f"{first:.2e} → {second:.2e} |")
+    return rows
+
+
+def square_droplet(spacings):
+    rows, runs = [], []
+    for dr in spacings:
+        try:
+            result, wall = run("square_droplet", 1.4, 0.005, {"numerics.particle_spacing": dr})
+        except Exception as error:
+            rows.append(f"| {dr:g} | – | – | – | – | – | – | stopped: {error} |")
+            continue
+        reached = stopped_early(result, 1.4)
+        if reached is not None:
+            rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+                        f"{wall:.1f} | – | – | – | stopped at t = {reached:.3f} s: fmi2Discard, "
+                        "the pressure solve did not converge |")
+            runs.append((dr, result))
+            continue
+        t, width, area = result["time"], result["fluid2.width"], result["fluid2.area"]
+        # Mode 4 swaps square and diamond every half period: the first maximum of
+        # the width along x (the diamond) is at T4/2.
+        window = (t > 0.3) & (t < 1.0)
+        t_max = t[window][np.argmax(width[window])]
+        period = 2 * t_max
+        area_change = 100 * (area.max() - area.min()) / area[0]
+        rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | {wall:.1f} | "
+                    f"{rate(result, wall):.2e} | {period:.4f} ({100 * (period - T4) / T4:+.2f} %) | "
+                    f"{area_change:.2f} % | |")
+        runs.append((dr, result))
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for dr, result in runs:
+        ax.plot(result["time"], result["fluid2.width"], label=f"δr = {dr:g}")
+    for k in (0.5, 1.0):
+        ax.axvline(k * T4, color="k", ls="--", lw=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("width along x [m]")
+    ax.set_title("Square droplet: width; dashed T4/2 and T4 (Lamb, 1.2988 s)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "square_droplet_width.png", dpi=100)
+    plt.close(fig)
+    return rows
+
+
+def guesses():
+    rows = []
+    for guess in ["none", "young_laplace", "printed"]:
+        result, wall = run("static_droplet", 0.5, 0.005,
+                           {"numerics.particle_spacing": 0.02, "surface_tension.initial_guess": guess})
+        iterations = result["solver.ppe_iterations"][1:]
+        rows.append(f"| {guess} | {iterations.mean():.2f} | {iterations.max():.0f} | "
+                    f"{result['fluid2.pressure_jump'][-1]:.4f} | {result['max_speed'][-1]:.2e} | {wall:.1f} |")
+    return rows
+
+
+def cost_plot(hysing_runs):
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ref = HYSING[1]
+    hysing_runs = [r for r in hysing_runs if stopped_early(r[1], 3.0) is None]
+    walls = [w for *_, w in hysing_runs]
+    y_errors = [abs(r["fluid2.centroid_y"][-1] - ref["y3"]) / ref["y3"] * 100 for _, r, *_ in hysing_runs]
+    v_errors = [abs(r["fluid2.velocity_y"].max() - ref["vmax"]) / ref["vmax"] * 100 for _, r, *_ in hysing_runs]
+    ax.loglog(walls, y_errors, "o-", label="|y_c(3) error|")
+    ax.loglog(walls, v_errors, "s-", label="|v_max error|")
+    for (dr, *_), w, e in zip(hysing_runs, walls, y_errors):
+        ax.annotate(f"δr={dr:g}", (w, e), fontsize=7)
+    ax.set_xlabel("wall time to t = 3 [s]")
+    ax.set_ylabel("error [%]")
+    ax.set_title("Hysing case 1: error against cost")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "hysing_error_vs_time.png", dpi=100)
+    plt.close(fig)
+
+
+def main():
+    PLOTS.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    h1_spacings = [0.04, 0.02] if QUICK else [0.04, 0.0286, 0.02]
+    h1_rows, h1_runs = hysing(1, h1_spacings)
+    h2_rows, _ = hysing(2, [0.04] if QUICK else [0.04, 0.02])
+    s1 = static_droplet([0.04, 0.02] if QUICK else [0.04, 0.02, 0.01], 1.0)
+    s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
+    sq = square_droplet([0.00375] if QUICK else [0.00375, 0.0025])
+    g = guesses()
+    cost_plot(h1_runs)
+    total = time.perf_counter() - started
+    header = "| δr | points | steps | wall [s] | point-steps/s | y_c(3) | v_max | c_min | mean rel. error y_c / v_c |\n|---|---|---|---|---|---|---|---|---|"
+    page = f"""# Validation: surface tension
+
+Written by `make validate` (`scripts/validate.py`): each case runs through its
+FMU with `fmpy.simulate_fmu` on this 2-core machine; wall times include the
+FMU's output measurement at every communication point (0.01 s of simulated
+time, 0.005 s for the square droplet). Total {total:.0f} s. References and
+targets: `../shared/design/cases.md`. Model: the Young–Laplace jump σκ across
+each interface pair in the pressure equation, κ from a parabola fit of the
+interface over 2 r_s (`docs/method.md`).
+
+## Hysing rising bubble, case 1 (target: y_c(3) within 0.5 %, v_max and c_min within 1 %, mean errors below 1 %)
+
+Reference MooNMD: y_c(3) = 1.0817, v_max = 0.2417, c_min = 0.9013.
+
+{header}
+{chr(10).join(h1_rows)}
+
+![y_c, v_c, circularity](validation/hysing_case1.png)
+
+![shape at t = 3](validation/hysing_case1_shape.png)
+
+![error against wall time](validation/hysing_error_vs_time.png)
+
+## Hysing rising bubble, case 2 (density ratio 1000; target: to t = 3 without blow-up, v_max1 within 3 %, y_c(3) within 2 %)
+
+Reference MooNMD: y_c(3) = 1.1376, v_max1 = 0.2502. (c_min: no reference column used.)
+
+{header}
+{chr(10).join(h2_rows)}
+
+![case 2](validation/hysing_case2.png)
+
+![case 2 shape](validation/hysing_case2_shape.png)
+
+## Static droplet (target: Δp within 1 % of σ/R, spurious currents below 10⁻³ and not growing)
+
+R = 0.25 m, σ = 1 N/m, μ₁ = 0.1 Pa·s, fluid 2's viscosity scaled with its density
+(equal kinematic viscosities: the same Laplace number for both ratios). R from
+the droplet's measured area; Δp averaged over t ∈ [0.5, 1]; spurious currents as
+max|u|/√(σ/(ρ₁R)), the largest over t ∈ [0.5, 0.75] → over [0.75, 1].
+
+| ρ₂/ρ₁ | δr | points | steps | wall [s] | point-steps/s | Δp [Pa] | σ/R [Pa] | error | spurious currents |
+|---|---|---|---|---|---|---|---|---|---|
+{chr(10).join(s1 + s1000)}
+
+## Square droplet (target: period within 2 % of T₄ = 1.2988 s, amplitude decaying, area within 1 %)
+
+Period estimated as twice the time of the first maximum of the width along x
+(the diamond, half a period after the square). The width is the extent of
+fluid 2's points, so a point flung out of the droplet inflates it.
+
+| δr | points | steps | wall [s] | point-steps/s | period | area range | note |
+|---|---|---|---|---|---|---|---|
+{chr(10).join(sq)}
+
+![square droplet width](validation/square_droplet_width.png)
+
+## The pressure solve's initial guess (static droplet, δr = 0.02, to t = 0.5)
+
+| guess | mean PPE iterations | max | Δp at t = 0.5 [Pa] | max|u| at t = 0.5 [m/s] | wall [s] |
+|---|---|---|---|---|---|
+{chr(10).join(g)}
+"""
+    (DOCS / "validation.md").write_text(page)
+    print(page)
+
+
+if __name__ == "__main__":
+    main()
