@@ -74,6 +74,7 @@ fn main() {
     let mut rows = String::new();
     let mut all = String::new();
     let mut enum_body = String::new();
+    let mut outputs = Vec::new();
     for row in &table.variable {
         if !names.insert(row.name.clone()) {
             fail(format!("{} is declared twice", row.name));
@@ -132,6 +133,9 @@ fn main() {
         writeln!(enum_body, "    /// `{}`: {}", row.name, row.description).unwrap();
         writeln!(enum_body, "    {variant},").unwrap();
         writeln!(all, "        Variable::{variant},").unwrap();
+        if causality == "Output" {
+            outputs.push(format!("Variable::{variant}"));
+        }
     }
 
     let digest: String = Sha256::digest(text.as_bytes())
@@ -146,9 +150,12 @@ fn main() {
          impl Variable {{\n    /// All variables, in table order.\n    pub const ALL: &'static [Variable] = &[\n{all}    ];\n}}\n\n\
          /// The rows of the table, indexed by `Variable as usize`.\n\
          pub static TABLE: [VariableInfo; {n}] = [\n{rows}];\n\n\
+         /// The pattern matching every output (they map onto observables, not onto the scene).\n\
+         macro_rules! output_variables {{\n    () => {{\n        {outputs}\n    }};\n}}\n\n\
          /// SHA-256 of the variable table's text (part of every FMU's GUID).\n\
          pub const TABLE_DIGEST: &str = {digest:?};\n",
         n = table.variable.len(),
+        outputs = outputs.join(" | "),
     );
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("variables.rs");
     std::fs::write(out, code).unwrap();

@@ -8,6 +8,7 @@
 //! built from another table, or a scene edited after packing, is refused at
 //! instantiation (the binary recomputes it from the scene in `resources/`).
 
+use crate::math::Real;
 use crate::scene::Scene;
 use crate::variables::{scene_value, Causality, Kind, Value, Variability, Variable, TABLE_DIGEST};
 use sha2::{Digest, Sha256};
@@ -56,8 +57,6 @@ fn base_unit(unit: &str) -> Option<(&'static str, Real)> {
     })
 }
 
-use crate::math::Real;
-
 /// XML attribute text.
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -72,16 +71,17 @@ fn real(v: Real) -> String {
     format!("{v:?}")
 }
 
-/// The variables an FMU of `scene` has, in table order.
+/// The variables an FMU of `scene` has, in table order: those of its effects
+/// and, of the outputs, those it lists (all when it lists none) that this
+/// build measures. The XML, the instance and the command line's columns all
+/// take the set from here.
 pub fn scene_variables(scene: &Scene) -> Vec<Variable> {
+    let measured = crate::observables::measured_names();
     Variable::ALL
         .iter()
         .copied()
         .filter(|v| v.applies_to(scene))
-        .filter(|v| {
-            v.info().causality != Causality::Output
-                || crate::observables::measured_names().contains(&v.name())
-        })
+        .filter(|v| v.info().causality != Causality::Output || measured.contains(&v.name()))
         .collect()
 }
 

@@ -35,6 +35,12 @@ impl PairFractions {
     /// `row_start` of a row without pairs of different fluids.
     pub const NONE: u32 = u32::MAX;
 
+    /// Whether point `i` has a neighbour (point or boundary point) of the other fluid.
+    #[inline]
+    pub fn has_pairs_across(&self, i: usize) -> bool {
+        self.row_start[i] != Self::NONE
+    }
+
     /// θ of the `k`-th neighbour of point `i`.
     #[inline]
     pub fn get(&self, i: usize, k: usize) -> Real {

@@ -246,27 +246,20 @@ impl Multigrid {
                 .iter()
                 .map(|&d| if d != 0.0 { 1.0 / d } else { 0.0 })
                 .collect();
-            if n <= COARSEST || self.levels.len() >= 20 {
-                let own = std::mem::take(&mut matrix);
+            // The coarsest level: small enough, deep enough, or aggregation
+            // no longer coarsens (more than 80 % of the rows would remain).
+            let coarsening = (n > COARSEST && self.levels.len() < 20)
+                .then(|| aggregate(fine))
+                .filter(|&(_, coarse_size)| coarse_size as Real <= 0.8 * n as Real);
+            let Some((aggregate, coarse_size)) = coarsening else {
                 self.levels.push(Level {
-                    matrix: own,
+                    matrix: std::mem::take(&mut matrix),
                     inverse_diagonal,
                     aggregate: Vec::new(),
                     prolongation: None,
                 });
                 break;
-            }
-            let (aggregate, coarse_size) = aggregate(fine);
-            if coarse_size as Real > 0.8 * n as Real {
-                let own = std::mem::take(&mut matrix);
-                self.levels.push(Level {
-                    matrix: own,
-                    inverse_diagonal,
-                    aggregate: Vec::new(),
-                    prolongation: None,
-                });
-                break;
-            }
+            };
             let (next, prolongation) = if SMOOTHED {
                 let p = smoothed_prolongation(fine, &aggregate, &inverse_diagonal);
                 let coarse = galerkin_product(&transpose(&p, coarse_size), fine, &p, coarse_size);

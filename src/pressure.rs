@@ -315,6 +315,9 @@ impl<'a> SurfaceTerms<'a> {
 
     /// The initial guess at interface points of fluid 2 (method.md: selectable).
     fn apply_guess(self, neighbours: &Neighbours, cloud: &PointCloud, guess: &mut [Real]) {
+        if self.settings.initial_guess == PressureGuess::None {
+            return;
+        }
         let n = cloud.len();
         for (i, guess_i) in guess.iter_mut().enumerate() {
             if cloud.phase[i] != DISPERSED || self.tension.jump[i] == 0.0 {

@@ -435,7 +435,6 @@ impl Simulation {
                 &w.operators,
                 &w.neighbours,
                 &self.cloud,
-                &w.boundary,
                 radius,
             );
         }
@@ -638,34 +637,19 @@ impl Simulation {
 
     fn check(&self, start_time: Real) -> Result<(), SolverError> {
         let c = &self.cloud;
-        if let Some(i) = c
-            .velocity
-            .iter()
-            .position(|u| !u.iter().all(|v| v.is_finite()))
-        {
-            return Err(SolverError::NonFinite {
-                time: start_time,
-                quantity: "velocity",
-                point: i,
-            });
-        }
-        if let Some(i) = c.pressure.iter().position(|p| !p.is_finite()) {
-            return Err(SolverError::NonFinite {
-                time: start_time,
-                quantity: "pressure",
-                point: i,
-            });
-        }
-        if let Some(i) = c
-            .position
-            .iter()
-            .position(|x| !x.iter().all(|v| v.is_finite()))
-        {
-            return Err(SolverError::NonFinite {
-                time: start_time,
-                quantity: "position",
-                point: i,
-            });
+        let finite = |x: &Vector| x.iter().all(|v| v.is_finite());
+        for (quantity, point) in [
+            ("velocity", c.velocity.iter().position(|u| !finite(u))),
+            ("pressure", c.pressure.iter().position(|p| !p.is_finite())),
+            ("position", c.position.iter().position(|x| !finite(x))),
+        ] {
+            if let Some(point) = point {
+                return Err(SolverError::NonFinite {
+                    time: start_time,
+                    quantity,
+                    point,
+                });
+            }
         }
         let slack = self.numerics.particle_spacing;
         if let Some(i) = c

@@ -41,7 +41,6 @@ impl InterfaceTension {
         operators: &Operators,
         neighbours: &Neighbours,
         cloud: &PointCloud,
-        boundary: &[BoundaryPoint],
         radius: Real,
     ) {
         let n = cloud.len();
@@ -63,14 +62,10 @@ impl InterfaceTension {
             .for_each(|(i, (kappa, jump))| {
                 *kappa = 0.0;
                 *jump = 0.0;
-                let pi = cloud.phase[i];
-                let nbrs = neighbours.of(i);
-                if !nbrs
-                    .iter()
-                    .any(|&j| phase_of(cloud, boundary, j as usize) != pi)
-                {
+                if !geometry.fraction.has_pairs_across(i) {
                     return;
                 }
+                let nbrs = neighbours.of(i);
                 let value = fitted[i].or_else(|| {
                     let start = neighbours.offsets[i] as usize;
                     let mut best = (Real::INFINITY, None);

@@ -264,25 +264,7 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::NumericsThreads => Value::Integer(numerics.threads as i64),
         V::OutputVtkDir => Value::String(scene.output.vtk_dir.clone()),
         V::OutputVtkInterval => Value::Real(scene.output.vtk_interval),
-        V::Fluid2CentroidX
-        | V::Fluid2CentroidY
-        | V::Fluid2VelocityX
-        | V::Fluid2VelocityY
-        | V::Fluid2Area
-        | V::Fluid2Width
-        | V::Fluid2Height
-        | V::Fluid2Circularity
-        | V::Fluid2PressureJump
-        | V::Fluid2WettedLength
-        | V::Fluid2ContactAngleLeft
-        | V::Fluid2ContactAngleRight
-        | V::Fluid1Area
-        | V::KineticEnergy
-        | V::MaxSpeed
-        | V::SolverSteps
-        | V::SolverPoints
-        | V::SolverPpeIterations
-        | V::SolverDt => return None,
+        output_variables!() => return None,
     })
 }
 
@@ -395,26 +377,9 @@ pub fn set_scene_value(
         V::NumericsThreads => scene.numerics.threads = Some(count()?),
         V::OutputVtkDir => scene.output.vtk_dir = text()?,
         V::OutputVtkInterval => scene.output.vtk_interval = real()?,
-        V::ContactAngleStatic
-        | V::Fluid2CentroidX
-        | V::Fluid2CentroidY
-        | V::Fluid2VelocityX
-        | V::Fluid2VelocityY
-        | V::Fluid2Area
-        | V::Fluid2Width
-        | V::Fluid2Height
-        | V::Fluid2Circularity
-        | V::Fluid2PressureJump
-        | V::Fluid2WettedLength
-        | V::Fluid2ContactAngleLeft
-        | V::Fluid2ContactAngleRight
-        | V::Fluid1Area
-        | V::KineticEnergy
-        | V::MaxSpeed
-        | V::SolverSteps
-        | V::SolverPoints
-        | V::SolverPpeIterations
-        | V::SolverDt => unreachable!("causality checked above"),
+        V::ContactAngleStatic | output_variables!() => {
+            unreachable!("causality checked above")
+        }
     }
     Ok(())
 }

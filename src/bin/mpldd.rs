@@ -9,7 +9,7 @@
 //! `profile` takes five warm-up steps, then `N` steps (20 by default), and
 //! prints point-steps per second, peak memory per point and each stage's share.
 
-use mpldd::observables::{measured_names, Observables};
+use mpldd::observables::Observables;
 use mpldd::scene::Scene;
 use mpldd::variables::Variable;
 use std::io::{IsTerminal, Write};
@@ -170,11 +170,12 @@ fn run(args: RunArgs) -> Result<(), String> {
     if !(stop > 0.0 && stop.is_finite()) {
         return Err(format!("--until: {stop} must be a positive time"));
     }
-    let with_jump = Variable::Fluid2PressureJump.applies_to(&scene);
-    let columns: Vec<&str> = measured_names()
+    let outputs: Vec<Variable> = mpldd::model_description::scene_variables(&scene)
         .into_iter()
-        .filter(|name| Variable::by_name(name).is_some_and(|v| v.applies_to(&scene)))
+        .filter(|v| v.info().causality == mpldd::variables::Causality::Output)
         .collect();
+    let with_jump = outputs.contains(&Variable::Fluid2PressureJump);
+    let columns: Vec<&str> = outputs.iter().map(|v| v.name()).collect();
     let mut out: Box<dyn Write> = match &args.csv {
         Some(path) => {
             if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -4,7 +4,7 @@
 
 #![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc)]
 
-use super::instance::{Instance, Status, StatusKind};
+use super::instance::{getter_name, setter_name, Instance, Status, StatusKind};
 use super::snapshot::Snapshot;
 use super::state_machine::Call;
 use crate::variables::{Kind, Value};
@@ -185,12 +185,7 @@ unsafe fn with(
 
 /// Logs a NULL argument and returns fmi2Error.
 fn null(instance: &Instance, function: &str, what: &str) -> Status {
-    instance.log(
-        super::logging::Category::Error,
-        Status::Error,
-        &format!("{function}: {what} is NULL"),
-    );
-    Status::Error
+    instance.error(&format!("{function}: {what} is NULL"))
 }
 
 #[no_mangle]
@@ -350,12 +345,12 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 unsafe fn get<T>(
     c: fmi2Component,
     kind: Kind,
-    function: &str,
     vr: *const fmi2ValueReference,
     nvr: size_t,
     value: *mut T,
     mut convert: impl FnMut(&mut Component, &mut T, Value),
 ) -> fmi2Status {
+    let function = getter_name(kind);
     // SAFETY: see `with`; vr and value hold nvr elements.
     unsafe {
         with(c, function, |comp| {
@@ -384,19 +379,11 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> fmi2Status {
     // SAFETY: see `get`.
     unsafe {
-        get(
-            c,
-            Kind::Real,
-            "fmi2GetReal",
-            vr,
-            nvr,
-            value,
-            |_, slot, v| {
-                if let Value::Real(x) = v {
-                    *slot = x;
-                }
-            },
-        )
+        get(c, Kind::Real, vr, nvr, value, |_, slot, v| {
+            if let Value::Real(x) = v {
+                *slot = x;
+            }
+        })
     }
 }
 
@@ -409,20 +396,11 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> fmi2Status {
     // SAFETY: see `get`.
     unsafe {
-        get(
-            c,
-            Kind::Integer,
-            "fmi2GetInteger",
-            vr,
-            nvr,
-            value,
-            |_, slot, v| {
-                if let Value::Integer(x) = v {
-                    *slot =
-                        x.clamp(fmi2Integer::MIN as i64, fmi2Integer::MAX as i64) as fmi2Integer;
-                }
-            },
-        )
+        get(c, Kind::Integer, vr, nvr, value, |_, slot, v| {
+            if let Value::Integer(x) = v {
+                *slot = x.clamp(fmi2Integer::MIN as i64, fmi2Integer::MAX as i64) as fmi2Integer;
+            }
+        })
     }
 }
 
@@ -435,19 +413,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> fmi2Status {
     // SAFETY: see `get`.
     unsafe {
-        get(
-            c,
-            Kind::Boolean,
-            "fmi2GetBoolean",
-            vr,
-            nvr,
-            value,
-            |_, slot, v| {
-                if let Value::Boolean(x) = v {
-                    *slot = x as fmi2Boolean;
-                }
-            },
-        )
+        get(c, Kind::Boolean, vr, nvr, value, |_, slot, v| {
+            if let Value::Boolean(x) = v {
+                *slot = x as fmi2Boolean;
+            }
+        })
     }
 }
 
@@ -460,21 +430,13 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> fmi2Status {
     // SAFETY: see `get`; the strings stay valid until the next fmi2GetString.
     unsafe {
-        get(
-            c,
-            Kind::String,
-            "fmi2GetString",
-            vr,
-            nvr,
-            value,
-            |comp, slot, v| {
-                if let Value::String(s) = v {
-                    let s = CString::new(s.replace('\0', "")).unwrap_or_default();
-                    *slot = s.as_ptr();
-                    comp.strings.push(s);
-                }
-            },
-        )
+        get(c, Kind::String, vr, nvr, value, |comp, slot, v| {
+            if let Value::String(s) = v {
+                let s = CString::new(s.replace('\0', "")).unwrap_or_default();
+                *slot = s.as_ptr();
+                comp.strings.push(s);
+            }
+        })
     }
 }
 
@@ -482,12 +444,12 @@ pub unsafe extern "C" fn fmi2GetString(
 unsafe fn set<T>(
     c: fmi2Component,
     kind: Kind,
-    function: &str,
     vr: *const fmi2ValueReference,
     nvr: size_t,
     value: *const T,
     convert: impl Fn(&T) -> Option<Value>,
 ) -> fmi2Status {
+    let function = setter_name(kind);
     // SAFETY: see `with`; vr and value hold nvr elements.
     unsafe {
         with(c, function, |comp| {
@@ -510,11 +472,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: see `set`.
-    unsafe {
-        set(c, Kind::Real, "fmi2SetReal", vr, nvr, value, |&x| {
-            Some(Value::Real(x))
-        })
-    }
+    unsafe { set(c, Kind::Real, vr, nvr, value, |&x| Some(Value::Real(x))) }
 }
 
 #[no_mangle]
@@ -526,7 +484,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> fmi2Status {
     // SAFETY: see `set`.
     unsafe {
-        set(c, Kind::Integer, "fmi2SetInteger", vr, nvr, value, |&x| {
+        set(c, Kind::Integer, vr, nvr, value, |&x| {
             Some(Value::Integer(x as i64))
         })
     }
@@ -541,7 +499,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> fmi2Status {
     // SAFETY: see `set`.
     unsafe {
-        set(c, Kind::Boolean, "fmi2SetBoolean", vr, nvr, value, |&x| {
+        set(c, Kind::Boolean, vr, nvr, value, |&x| {
             Some(Value::Boolean(x != 0))
         })
     }
@@ -556,7 +514,7 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> fmi2Status {
     // SAFETY: see `set`; each string is copied before the call returns.
     unsafe {
-        set(c, Kind::String, "fmi2SetString", vr, nvr, value, |&p| {
+        set(c, Kind::String, vr, nvr, value, |&p| {
             text(p).map(Value::String)
         })
     }
@@ -570,6 +528,24 @@ unsafe fn state_of<'a>(state: fmi2FMUstate) -> Option<&'a mut StateBox> {
     // SAFETY: a state from fmi2GetFMUstate or fmi2DeSerializeFMUstate, not yet freed.
     let b = unsafe { &mut *(state as *mut StateBox) };
     (b.tag == STATE_TAG).then_some(b)
+}
+
+/// Puts `snapshot` into the caller's state: into the one `*FMUstate` points
+/// at if it is one of this unit's (FMI lets a state be overwritten), else
+/// into a new one.
+unsafe fn store(FMUstate: *mut fmi2FMUstate, snapshot: Snapshot) {
+    // SAFETY: FMUstate is non-NULL and points at NULL or at a state of this unit.
+    unsafe {
+        match state_of(*FMUstate) {
+            Some(existing) => existing.snapshot = snapshot,
+            None => {
+                *FMUstate = Box::into_raw(Box::new(StateBox {
+                    tag: STATE_TAG,
+                    snapshot,
+                })) as fmi2FMUstate
+            }
+        }
+    }
 }
 
 #[no_mangle]
@@ -587,15 +563,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
                 Ok(s) => s,
                 Err(status) => return status,
             };
-            match state_of(*FMUstate) {
-                Some(existing) => existing.snapshot = snapshot,
-                None => {
-                    *FMUstate = Box::into_raw(Box::new(StateBox {
-                        tag: STATE_TAG,
-                        snapshot,
-                    })) as fmi2FMUstate
-                }
-            }
+            store(FMUstate, snapshot);
             comp.serialized = None;
             Status::Ok
         })
@@ -710,15 +678,10 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 Err(s) => return s,
             };
             if bytes.len() > size {
-                comp.instance.log(
-                    super::logging::Category::Error,
-                    Status::Error,
-                    &format!(
-                        "fmi2SerializeFMUstate: the buffer of {size} bytes is smaller than the state ({} bytes)",
-                        bytes.len()
-                    ),
-                );
-                return Status::Error;
+                return comp.instance.error(&format!(
+                    "fmi2SerializeFMUstate: the buffer of {size} bytes is smaller than the state ({} bytes)",
+                    bytes.len()
+                ));
             }
             let Some(out) = slice_mut(serializedState as *mut u8, bytes.len()) else {
                 return null(&comp.instance, "fmi2SerializeFMUstate", "serializedState");
@@ -753,15 +716,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 Ok(s) => s,
                 Err(status) => return status,
             };
-            match state_of(*FMUstate) {
-                Some(existing) => existing.snapshot = snapshot,
-                None => {
-                    *FMUstate = Box::into_raw(Box::new(StateBox {
-                        tag: STATE_TAG,
-                        snapshot,
-                    })) as fmi2FMUstate
-                }
-            }
+            store(FMUstate, snapshot);
             Status::Ok
         })
     }
@@ -871,12 +826,9 @@ unsafe fn status_of<T>(
                 2 => StatusKind::LastSuccessfulTime,
                 3 => StatusKind::Terminated,
                 other => {
-                    comp.instance.log(
-                        super::logging::Category::Error,
-                        Status::Error,
-                        &format!("{function}: unknown status kind {other}"),
-                    );
-                    return Status::Error;
+                    return comp
+                        .instance
+                        .error(&format!("{function}: unknown status kind {other}"))
                 }
             };
             match comp.instance.status(kind, function) {
@@ -886,11 +838,8 @@ unsafe fn status_of<T>(
                         Status::Ok
                     }
                     None => {
-                        comp.instance.log(
-                            super::logging::Category::Error,
-                            Status::Error,
-                            &format!("{function}: {kind:?} is not of this type"),
-                        );
+                        comp.instance
+                            .error(&format!("{function}: {kind:?} is not of this type"));
                         Status::Discard
                     }
                 },

@@ -7,7 +7,7 @@ use super::snapshot::{RunSnapshot, Snapshot};
 use super::state_machine::{is_allowed, Call, State};
 use crate::math::Real;
 use crate::model_description::guid;
-use crate::observables::{self, Observables};
+use crate::observables::Observables;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use crate::variables::{self, Causality, Kind, Value, Variable};
@@ -108,6 +108,8 @@ pub struct Instance {
     scene_text: String,
     /// The scene as packed: fmi2Reset returns here.
     base: Scene,
+    /// Per variable (indexed by `Variable as usize`): whether this FMU has it.
+    has: Vec<bool>,
     /// The scene with the parameters and inputs set so far.
     scene: Scene,
     start_time: Real,
@@ -161,8 +163,13 @@ impl Instance {
             Ok(s) => s,
             Err(e) => return fail(format!("fmi2Instantiate: the scene does not load: {e}")),
         };
+        let mut has = vec![false; Variable::ALL.len()];
+        for v in crate::model_description::scene_variables(&scene) {
+            has[v as usize] = true;
+        }
         let instance = Instance {
             name: name.to_string(),
+            has,
             sink,
             log: LogFilter::new(logging_on),
             state: State::Instantiated,
@@ -217,7 +224,7 @@ impl Instance {
     }
 
     /// Logs an error and returns fmi2Error.
-    fn error(&self, message: &str) -> Status {
+    pub(crate) fn error(&self, message: &str) -> Status {
         self.log(Category::Error, Status::Error, message);
         Status::Error
     }
@@ -343,7 +350,7 @@ impl Instance {
 
     /// The outputs of `simulation` now, measured in its own thread pool.
     fn measure(&self, simulation: &Simulation) -> Observables {
-        let with_jump = Variable::Fluid2PressureJump.applies_to(&self.base);
+        let with_jump = self.has[Variable::Fluid2PressureJump as usize];
         simulation.install(|s| Observables::measure_with(s, with_jump))
     }
 
@@ -426,7 +433,7 @@ impl Instance {
     /// The variable with value reference `vr`, if this FMU has it and it is of `kind`.
     fn variable(&self, vr: u32, kind: Kind, function: &str) -> Result<Variable, Status> {
         match Variable::by_value_reference(vr) {
-            Some(v) if v.applies_to(&self.base) && self.exposed(v) => {
+            Some(v) if self.has[v as usize] => {
                 if v.info().kind == kind {
                     Ok(v)
                 } else {
@@ -442,10 +449,6 @@ impl Instance {
                 self.base.name
             ))),
         }
-    }
-
-    fn exposed(&self, v: Variable) -> bool {
-        v.info().causality != Causality::Output || observables::measured_names().contains(&v.name())
     }
 
     /// The value of `variable` now.
@@ -758,7 +761,8 @@ impl Instance {
     }
 }
 
-fn getter_name(kind: Kind) -> &'static str {
+/// The FMI getter of values of `kind`.
+pub(crate) fn getter_name(kind: Kind) -> &'static str {
     match kind {
         Kind::Real => "fmi2GetReal",
         Kind::Integer => "fmi2GetInteger",
@@ -767,7 +771,8 @@ fn getter_name(kind: Kind) -> &'static str {
     }
 }
 
-fn setter_name(kind: Kind) -> &'static str {
+/// The FMI setter of values of `kind`.
+pub(crate) fn setter_name(kind: Kind) -> &'static str {
     match kind {
         Kind::Real => "fmi2SetReal",
         Kind::Integer => "fmi2SetInteger",

@@ -151,6 +151,14 @@ class Unit:
         self.time += h
         return status
 
+    def record(self, steps: list, names: list) -> list:
+        """Takes the communication steps `steps` and returns `names` after each."""
+        values = []
+        for h in steps:
+            self.step(h)
+            values.append(self.get(names))
+        return values
+
     def outputs(self) -> list:
         return [v.name for v in self.description.modelVariables if v.causality == "output"]
 

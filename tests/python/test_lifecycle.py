@@ -11,11 +11,7 @@ NAMES = ["fluid2.centroid_y", "fluid2.velocity_y", "kinetic_energy", "max_speed"
 
 def run(unit: Unit, steps: int = 6, h: float = 0.02, values=None) -> list:
     unit.start({**runnable(SCENE), **(values or {})}, stop=1.0)
-    record = []
-    for _ in range(steps):
-        unit.step(h)
-        record.append(unit.get(NAMES))
-    return record
+    return unit.record([h] * steps, NAMES)
 
 
 def test_reset_ten_times_gives_bit_identical_runs():

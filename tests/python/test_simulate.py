@@ -1,5 +1,6 @@
 """fmpy.simulate_fmu runs each scene: defaults, a stop time that is not a
 multiple of the step, random step sizes, early stop from step_finished."""
+import itertools
 import math
 import random
 
@@ -39,11 +40,8 @@ def test_stop_time_that_is_not_a_multiple_of_the_step():
 
 def outputs_at(unit: Unit, steps: list, names: list) -> dict:
     """Steps through `steps` and records `names` at each communication point."""
-    record = {}
-    for h in steps:
-        unit.step(h)
-        record[round(unit.time, 9)] = unit.get(names)
-    return record
+    times = [round(t, 9) for t in itertools.accumulate(steps)]
+    return dict(zip(times, unit.record(steps, names)))
 
 
 def test_random_step_sizes_agree_with_fixed_steps_at_the_same_points():

@@ -14,11 +14,7 @@ NAMES = ["fluid2.centroid_y", "fluid2.velocity_y", "kinetic_energy", "solver.ste
 
 
 def steps(unit: Unit, count: int, h: float = 0.02) -> list:
-    record = []
-    for _ in range(count):
-        unit.step(h)
-        record.append(unit.get(NAMES))
-    return record
+    return unit.record([h] * count, NAMES)
 
 
 def test_rolling_back_repeats_the_run_exactly():
