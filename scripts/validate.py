@@ -46,6 +46,31 @@ def run(scene, stop, interval, values, vtk=None):
     return result, time.perf_counter() - started
 
 
+# The unit's log lines of the current run. FMPy's C logger proxy keeps the
+# first Python logger of the process, so there is one, writing here.
+LOG = []
+
+
+def _logger(component, instance_name, status, category, message):
+    LOG.append(message.decode(errors="replace") if isinstance(message, bytes) else str(message))
+
+
+def run_to_end(scene, stop, interval, values):
+    """Like `run`, but a run the unit stops (fmi2Error or fmi2Discard) gives
+    (None, wall, the unit's log line saying why) instead of raising."""
+    LOG.clear()
+    lines = LOG
+    started = time.perf_counter()
+    try:
+        result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
+                              start_values=values, logger=_logger)
+    except Exception:
+        why = next((line for line in reversed(lines) if "could not be completed" in line), lines[-1:])
+        return None, time.perf_counter() - started, why
+    why = next((line for line in reversed(lines) if "could not be completed" in line), None)
+    return result, time.perf_counter() - started, why
+
+
 def stopped_early(result, stop):
     """The time a run reached, if fmi2DoStep discarded a step before `stop`
     (FMPy then returns what it recorded); None when it reached the end."""
@@ -162,7 +187,9 @@ def static_droplet(spacings, ratio):
                         f"{int(result['solver.steps'][-1])} | {wall:.1f} | – | – | – | – | "
                         f"stopped at t = {reached:.3f} s (fmi2Discard) |")
             continue
-        radius = math.sqrt(result["fluid2.area"][-1] / math.pi)
+        # The conforming rings carry the disc's area to within a point
+        # (src/scene.rs tests); the contour's area is smoothed low by ~0.7 %.
+        radius = 0.25
         late = result["time"] >= 0.5
         jump = result["fluid2.pressure_jump"][late].mean()
         error = 100 * (jump * radius - 1.0)
@@ -218,6 +245,56 @@ def square_droplet(spacings):
     return rows
 
 
+def hard_cases():
+    """cases.md, "Stability under hard cases": each completes with the
+    invariants or is stopped by the unit with the reason logged."""
+    rows = []
+
+    def row(name, scene, stop, interval, values, check):
+        result, wall, why = run_to_end(scene, stop, interval, values)
+        if result is None or stopped_early(result, stop) is not None:
+            reached = "–" if result is None else f"{result['time'][-1]:.3f}"
+            reason = why if isinstance(why, str) else "stopped"
+            reason = reason.split(": ", 1)[-1]
+            rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason} |")
+            return
+        area = result["fluid2.area"]
+        area_change = 100 * np.abs(area / area[0] - 1).max()
+        rows.append(f"| {name} | completed, {int(result['solver.steps'][-1])} steps | {wall:.0f} | "
+                    f"area within {area_change:.2f} %; {check(result)} |")
+
+    def droplet(result):
+        late = result["time"] >= result["time"][-1] / 2
+        first = result["max_speed"][~late][1:].max()
+        second = result["max_speed"][late].max()
+        error = 100 * (result["fluid2.pressure_jump"][late].mean() * 0.25 - 1)
+        return f"Δp {error:+.2f} %, max|u| {first:.2e} → {second:.2e} m/s (first → second half)"
+
+    # 10⁴ steps at δr = 0.04 (Δt = 3.2 ms from the capillary limit): t = 32 s.
+    row("static droplet, ratio 1000, μ₂ = 100 (equal ν), 10⁴ steps", "static_droplet", 32.0, 0.5,
+        {"numerics.particle_spacing": 0.04, "fluid2.density": 1000.0, "fluid2.viscosity": 100.0}, droplet)
+    row("static droplet, ratio 1000, μ₂ = 0.1 (La 25 000), 10⁴ steps", "static_droplet", 32.0, 0.5,
+        {"numerics.particle_spacing": 0.04, "fluid2.density": 1000.0}, droplet)
+    row("static droplet, ratio 1000, μ₂ = 0.1, δr = 0.02 to t = 8", "static_droplet", 8.0, 0.5,
+        {"numerics.particle_spacing": 0.02, "fluid2.density": 1000.0}, droplet)
+
+    def bubble(result):
+        return (f"y_c(3) {result['fluid2.centroid_y'][-1]:.4f}, v_max {result['fluid2.velocity_y'].max():.4f}, "
+                f"c_min {result['fluid2.circularity'].min():.4f}")
+
+    row("Hysing case 1 with σ × 10 (245), δr = 0.04", "rising_bubble", 3.0, 0.01,
+        {"numerics.particle_spacing": 0.04, "sigma": 245.0}, bubble)
+    row("Hysing case 1, one communication step of 1 s, δr = 0.04", "rising_bubble", 3.0, 1.0,
+        {"numerics.particle_spacing": 0.04}, bubble)
+
+    def square(result):
+        return f"width {result['fluid2.width'].min():.4f}–{result['fluid2.width'].max():.4f} m"
+
+    row("square droplet, ten Lamb periods (13 s), δr = 0.005", "square_droplet", 13.0, 0.05,
+        {"numerics.particle_spacing": 0.005}, square)
+    return rows
+
+
 def guesses():
     rows = []
     for guess in ["none", "young_laplace", "printed"]:
@@ -260,6 +337,7 @@ def main():
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
     sq = square_droplet([0.00375] if QUICK else [0.00375, 0.0025])
     g = guesses()
+    hard = [] if QUICK else hard_cases()
     cost_plot(h1_runs)
     total = time.perf_counter() - started
     header = "| δr | points | steps | wall [s] | point-steps/s | y_c(3) | v_max | c_min | mean rel. error y_c / v_c |\n|---|---|---|---|---|---|---|---|---|"
@@ -271,7 +349,8 @@ FMU's output measurement at every communication point (0.01 s of simulated
 time, 0.005 s for the square droplet). Total {total:.0f} s. References and
 targets: `../shared/design/cases.md`. Model: the Young–Laplace jump σκ across
 each interface pair in the pressure equation, κ from a parabola fit of the
-interface over 2 r_s (`docs/method.md`).
+interface over 2 r_s; circles seeded with conforming rings; shifting per unit
+time independent of Δt (`docs/method.md`).
 
 ## Hysing rising bubble, case 1 (target: y_c(3) within 0.5 %, v_max and c_min within 1 %, mean errors below 1 %)
 
@@ -300,8 +379,9 @@ Reference MooNMD: y_c(3) = 1.1376, v_max1 = 0.2502. (c_min: no reference column 
 ## Static droplet (target: Δp within 1 % of σ/R, spurious currents below 10⁻³ and not growing)
 
 R = 0.25 m, σ = 1 N/m, μ₁ = 0.1 Pa·s, fluid 2's viscosity scaled with its density
-(equal kinematic viscosities: the same Laplace number for both ratios). R from
-the droplet's measured area; Δp averaged over t ∈ [0.5, 1]; spurious currents as
+(equal kinematic viscosities: the same Laplace number for both ratios),
+conforming seeding (rings along the circle, whose points carry its area to
+within a point). Δp averaged over t ∈ [0.5, 1]; spurious currents as
 max|u|/√(σ/(ρ₁R)), the largest over t ∈ [0.5, 0.75] → over [0.75, 1].
 
 | ρ₂/ρ₁ | δr | points | steps | wall [s] | point-steps/s | Δp [Pa] | σ/R [Pa] | error | spurious currents |
@@ -319,6 +399,19 @@ fluid 2's points, so a point flung out of the droplet inflates it.
 {chr(10).join(sq)}
 
 ![square droplet width](validation/square_droplet_width.png)
+
+## Hard cases (cases.md, "Stability under hard cases")
+
+Each either completes, with the invariants checked here, or is stopped by the
+unit (fmi2Error for a run gone unstable, fmi2Discard for a solve that did not
+converge) with the log line quoted. The unit itself checks every step for
+non-finite values and points leaving the box, and every 64 steps and at each
+communication point the mechanical energy budget (docs/method.md, "Energy
+budget").
+
+| case | outcome | wall [s] | invariants / reason |
+|---|---|---|---|
+{chr(10).join(hard)}
 
 ## The pressure solve's initial guess (static droplet, δr = 0.02, to t = 0.5)
 

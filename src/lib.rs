@@ -5,6 +5,7 @@
 pub mod boundary;
 pub mod contact_angle;
 pub mod domain;
+pub mod energy;
 pub mod fmi;
 pub mod interface;
 pub mod kernel;

@@ -5,6 +5,7 @@
 use crate::domain::Domain;
 use crate::math::{Real, Vector, DIM};
 use crate::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
+use crate::settings::Seeding;
 use crate::settings::{Numerics, Physics};
 use crate::simulation::Simulation;
 use crate::walls::{Polyline, WallCondition, Walls};
@@ -156,6 +157,54 @@ impl Region {
     }
 }
 
+/// Layers of conforming rings on each side of a circle's boundary.
+const RING_LAYERS: usize = 3;
+
+/// Whether `x` lies where a circle's rings replace the lattice: inside the
+/// circle and within RING_LAYERS spacings outside it.
+fn in_ring_band(c: &Circle, x: &Vector, spacing: Real) -> bool {
+    let r = (x - Vector::from(c.center)).norm();
+    r < c.radius + RING_LAYERS as Real * spacing
+}
+
+/// Rings at r = R + (k + ½)δr, k < RING_LAYERS, and r = R − (k + ½)δr down
+/// to the centre, each of round(2πr/δr) points, every other ring turned by
+/// half a spacing.
+fn ring_points(c: &Circle, spacing: Real) -> Vec<Vector> {
+    debug_assert_eq!(DIM, 2, "ring seeding is written for 2D");
+    let centre = Vector::from(c.center);
+    let mut radii = Vec::new();
+    for k in 0..RING_LAYERS {
+        radii.push(c.radius + (k as Real + 0.5) * spacing);
+    }
+    let mut r = c.radius - 0.5 * spacing;
+    while r > 0.25 * spacing {
+        radii.push(r);
+        r -= spacing;
+    }
+    if r > -0.25 * spacing {
+        radii.push(0.0);
+    }
+    let mut out = Vec::new();
+    for (k, &r) in radii.iter().enumerate() {
+        let count = (2.0 * std::f64::consts::PI * r / spacing).round().max(1.0) as usize;
+        let count = if r == 0.0 { 1 } else { count };
+        if count == 1 {
+            out.push(centre);
+            continue;
+        }
+        let turn = if k % 2 == 1 { 0.5 } else { 0.0 };
+        for m in 0..count {
+            let angle = 2.0 * std::f64::consts::PI * (m as Real + turn) / count as Real;
+            let mut x = centre;
+            x[0] += r * angle.cos();
+            x[1] += r * angle.sin();
+            out.push(x);
+        }
+    }
+    out
+}
+
 fn polygon_contains(points: &[[Real; DIM]], x: &Vector) -> bool {
     let mut inside = false;
     let n = points.len();
@@ -216,6 +265,8 @@ pub struct NumericsSpec {
     pub threads: Option<usize>,
     /// "cell_list", "kd_tree" or "brute_force".
     pub neighbour_search: Option<crate::neighbours::NeighbourAlgorithm>,
+    /// "conforming" (rings along circle boundaries) or "lattice".
+    pub seeding: Option<crate::settings::Seeding>,
 }
 
 /// The default experiment.
@@ -376,6 +427,7 @@ impl Scene {
             shifting: s.shifting.unwrap_or(d.shifting),
             threads: s.threads.unwrap_or(d.threads),
             neighbour_search: s.neighbour_search.unwrap_or(d.neighbour_search),
+            seeding: s.seeding.unwrap_or(d.seeding),
         }
     }
 
@@ -421,13 +473,44 @@ impl Scene {
         Walls::from_polylines(&lines, 0.5 * (domain.min + domain.max))
     }
 
-    /// Points on the lattice of spacing δr inside the regions, at rest, p = 0.
+    /// Points of spacing δr inside the regions, at rest, p = 0: the lattice,
+    /// and with conforming seeding rings along each circle's boundary.
     pub fn seed_points(&self) -> PointCloud {
         let domain = self.domain();
-        let spacing = self.numerics().particle_spacing;
+        let numerics = self.numerics();
+        let spacing = numerics.particle_spacing;
         let physics = self.physics();
+        let circles: Vec<&Circle> = match numerics.seeding {
+            Seeding::Lattice => Vec::new(),
+            Seeding::Conforming => self
+                .regions
+                .iter()
+                .filter_map(|r| r.circle.as_ref())
+                .collect(),
+        };
+        let mut positions: Vec<Vector> = lattice(&domain.min, &domain.max, spacing)
+            .into_iter()
+            .filter(|x| circles.iter().all(|c| !in_ring_band(c, x, spacing)))
+            .collect();
+        for c in &circles {
+            positions.extend(
+                ring_points(c, spacing)
+                    .into_iter()
+                    .filter(|x| {
+                        (0..DIM).all(|a| {
+                            x[a] >= domain.min[a] + 0.5 * spacing
+                                && x[a] <= domain.max[a] - 0.5 * spacing
+                        })
+                    })
+                    .filter(|x| {
+                        circles
+                            .iter()
+                            .all(|o| std::ptr::eq(*o, *c) || !in_ring_band(o, x, spacing))
+                    }),
+            );
+        }
         let mut cloud = PointCloud::default();
-        for x in lattice(&domain.min, &domain.max, spacing) {
+        for x in positions {
             if let Some(region) = self.regions.iter().rev().find(|r| r.contains(&x)) {
                 let phase = if region.fluid == 2 {
                     DISPERSED
@@ -745,5 +828,63 @@ fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
             format!(" (line {line}, column {column})")
         }
         None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod seeding_tests {
+    use super::*;
+
+    fn disc_scene(radius: Real, spacing: Real) -> Scene {
+        Scene::from_toml(&format!(
+            r#"
+name = "disc"
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[fluid1]
+density = 1.0
+viscosity = 0.1
+[fluid2]
+density = 1.0
+viscosity = 0.1
+[[regions]]
+fluid = 1
+rectangle = {{ min = [0.0, 0.0], max = [1.0, 1.0] }}
+[[regions]]
+fluid = 2
+circle = {{ center = [0.5, 0.5], radius = {radius} }}
+[numerics]
+particle_spacing = {spacing}
+"#
+        ))
+        .unwrap()
+    }
+
+    /// Conforming rings: the disc's points carry its area to a fraction of a
+    /// point, and no two points come closer than 0.45 δr (where rings meet
+    /// the lattice) for droplets from 4 to 25 spacings across.
+    #[test]
+    fn rings_carry_the_area_and_keep_points_apart() {
+        for (radius, spacing) in [(0.25, 0.02), (0.25, 0.01), (0.1, 0.025), (0.04, 0.02)] {
+            let cloud = disc_scene(radius, spacing).seed_points();
+            let inside = cloud.count(DISPERSED) as Real;
+            let exact = std::f64::consts::PI * radius * radius / (spacing * spacing);
+            assert!(
+                (inside - exact).abs() <= 0.02 * exact + 1.0,
+                "R = {radius}, δr = {spacing}: {inside} points for {exact:.1}"
+            );
+            let mut closest = Real::INFINITY;
+            for (i, a) in cloud.position.iter().enumerate() {
+                for b in &cloud.position[i + 1..] {
+                    closest = closest.min((a - b).norm());
+                }
+            }
+            assert!(
+                closest > 0.45 * spacing,
+                "R = {radius}, δr = {spacing}: two points {:.3} δr apart",
+                closest / spacing
+            );
+        }
     }
 }

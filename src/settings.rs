@@ -80,6 +80,20 @@ pub struct Numerics {
     pub threads: usize,
     /// Neighbour search algorithm.
     pub neighbour_search: NeighbourAlgorithm,
+    /// How the initial points are placed.
+    pub seeding: Seeding,
+}
+
+/// How a scene's initial points are placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Seeding {
+    /// A square lattice everywhere: a circle's boundary is a staircase of points.
+    Lattice,
+    /// Rings of points along every circle region's boundary (three layers on
+    /// each side), the lattice elsewhere: the interface starts smooth.
+    #[default]
+    Conforming,
 }
 
 impl Default for Numerics {
@@ -99,6 +113,7 @@ impl Default for Numerics {
             shifting: 0.05,
             threads: 0,
             neighbour_search: NeighbourAlgorithm::CellList,
+            seeding: Seeding::Conforming,
         }
     }
 }

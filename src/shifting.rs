@@ -1,19 +1,25 @@
 //! Particle shifting: keeps the point cloud regular (Fickian shifting,
 //! δx = −A r_s² ∇C with C the weight sum normalised by a perfect lattice's),
 //! tangential to the interface so that no point changes phase and the
-//! interface stays sharp, and tangential to the walls.
+//! interface stays sharp (except towards a gap that opened between the
+//! fluids), and tangential to the walls.
 
 use crate::domain::Domain;
 use crate::interface::InterfaceGeometry;
 use crate::kernel::{weight, weight_derivative};
 use crate::math::{Real, Vector, DIM};
 use crate::neighbours::Neighbours;
-use crate::points::PointCloud;
+use crate::points::{PointCloud, DISPERSED};
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
 
 /// Largest shift per step as a fraction of δr.
 pub const MAX_SHIFT: Real = 0.05;
+
+/// Distance to the nearest point of the other fluid, in δr, beyond which a
+/// point near the interface may shift towards it (docs/method.md: 1.0 let the
+/// interface rows creep together, 1.6 left the gaps behind a rising bubble).
+pub const GAP: Real = 1.3;
 
 /// Σ_j W_ij of a point inside a perfect square lattice of spacing `spacing`.
 pub fn lattice_weight_sum(spacing: Real, radius: Real) -> Real {
@@ -79,6 +85,8 @@ pub fn shift(
         let xi = positions[i];
         let mut gradient = Vector::zeros();
         let mut interface_near = false;
+        // Nearest point of the other fluid: offset and distance.
+        let mut nearest_other = (Real::INFINITY, Vector::zeros());
         for &j in neighbours.of(i) {
             let j = j as usize;
             // Boundary points are mirror images of fluid points: they complete the support.
@@ -95,7 +103,12 @@ pub fn shift(
             if r > 0.0 {
                 gradient -= weight_derivative(r, radius) * x / r;
             }
-            interface_near |= pj != phase[i];
+            if pj != phase[i] {
+                interface_near = true;
+                if j < n && r < nearest_other.0 {
+                    nearest_other = (r, x);
+                }
+            }
         }
         let mut d = -coefficient * radius * radius * gradient / lattice_weight_sum;
         // No motion along the interface normal or any wall normal: remove the
@@ -116,10 +129,25 @@ pub fn shift(
                 *rank += 1;
             }
         };
+        // Towards the interface: the direction of the interface normal (or of
+        // the nearest point of the other fluid), pointing to the other fluid.
+        let mut towards = None;
         if interface_near {
             let normal = interface.normal[i];
-            if normal.norm_squared() > 0.0 {
-                constrain(normal, &mut basis, &mut rank);
+            let direction = if normal.norm_squared() > 0.0 {
+                if phase[i] == DISPERSED {
+                    -normal
+                } else {
+                    normal
+                }
+            } else if nearest_other.0.is_finite() {
+                nearest_other.1 / nearest_other.0
+            } else {
+                Vector::zeros()
+            };
+            if direction.norm_squared() > 0.0 {
+                constrain(direction, &mut basis, &mut rank);
+                towards = Some(direction);
             } else {
                 rank = DIM;
             }
@@ -128,11 +156,23 @@ pub fn shift(
         for b in &boundary[first as usize..last as usize] {
             constrain(b.normal, &mut basis, &mut rank);
         }
+        let free = d;
         if rank == DIM {
             d = Vector::zeros();
         } else {
             for b in basis.iter().take(rank) {
                 d -= d.dot(b) * b;
+            }
+        }
+        // Where the other fluid has drawn back (its nearest point further than
+        // GAP·δr: a gap opened between the fluids), the point may move towards
+        // it by up to half the excess: otherwise nothing fills a gap normal to
+        // the interface. Not at walls, whose constraint keeps priority.
+        if let Some(direction) = towards.filter(|_| first == last && nearest_other.0.is_finite()) {
+            let room = 0.5 * (nearest_other.0 - GAP * spacing);
+            let approach = free.dot(&direction);
+            if room > 0.0 && approach > 0.0 {
+                d += approach.min(room) * direction;
             }
         }
         let len = d.norm();

@@ -55,6 +55,18 @@ pub enum SolverError {
         /// Where it went, m.
         position: Vector,
     },
+    /// The mechanical energy grew beyond what gravity, the inputs and the
+    /// surface energy can supply (see [`crate::energy`]): the run is unstable.
+    EnergyGrowth {
+        /// Simulated time, s.
+        time: Real,
+        /// E(t) − E(0) − W(t), J/m.
+        gain: Real,
+        /// What the budget allows, J/m.
+        allowed: Real,
+        /// Kinetic energy now, J/m.
+        kinetic: Real,
+    },
     /// The time step fell below the smallest allowed value.
     TimeStepTooSmall {
         /// Simulated time, s.
@@ -83,6 +95,10 @@ impl fmt::Display for SolverError {
                 "point {point} left the domain at t = {time:.6e} s (at x = {:.6e}, y = {:.6e})",
                 position[0], position[1]
             ),
+            SolverError::EnergyGrowth { time, gain, allowed, kinetic } => write!(
+                f,
+                "unstable at t = {time:.6e} s: the mechanical energy grew by {gain:.3e} J/m, more than gravity, the inputs and surface tension can supply (allowed {allowed:.3e} J/m; kinetic energy {kinetic:.3e} J/m); a finer particle_spacing, a smaller max_time_step or more viscosity may help"
+            ),
             SolverError::TimeStepTooSmall { time, dt } => {
                 write!(f, "time step {dt:.3e} s too small at t = {time:.6e} s")
             }
@@ -91,6 +107,20 @@ impl fmt::Display for SolverError {
 }
 
 impl std::error::Error for SolverError {}
+
+impl SolverError {
+    /// Whether the run went unstable (its state is no longer a flow: energy
+    /// from nowhere, non-finite values, a point out of the box), as against a
+    /// solve that did not converge or a step too small.
+    pub fn is_instability(&self) -> bool {
+        matches!(
+            self,
+            SolverError::EnergyGrowth { .. }
+                | SolverError::NonFinite { .. }
+                | SolverError::PointLeftDomain { .. }
+        )
+    }
+}
 
 /// What the last internal step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -216,6 +246,11 @@ pub struct Simulation {
     implicit_viscosity: ImplicitViscosity,
     work: Workspace,
     pool: WorkerPool,
+    /// E(0) of the energy budget, from the state of the first step (None
+    /// before it and where the budget cannot be checked: moving walls).
+    energy_budget: Option<crate::energy::Budget>,
+    /// Work of the inputs so far, J/m.
+    input_work: Real,
 }
 
 /// What a run needs to continue exactly where it was: the points, the clock
@@ -232,6 +267,8 @@ pub struct RunState {
     pub last_step: StepReport,
     /// Extra body acceleration a(t) at that time, m/s² (an FMI input).
     pub body_acceleration: Vector,
+    /// Work of the inputs so far, J/m (the energy budget's W).
+    pub input_work: Real,
 }
 
 /// The run's own worker threads. Dropping it ends them and waits until each
@@ -306,7 +343,16 @@ impl Simulation {
             implicit_viscosity: ImplicitViscosity::default(),
             work: Workspace::default(),
             pool,
+            energy_budget: None,
+            input_work: 0.0,
         }
+    }
+
+    /// Starts the energy budget from the current state where it can be
+    /// checked (no moving walls).
+    fn start_energy_budget(&mut self) {
+        self.energy_budget =
+            crate::energy::checkable(self).then(|| self.install(crate::energy::Budget::start));
     }
 
     /// Runs `work` in this run's thread pool (so that nothing of it uses
@@ -323,17 +369,23 @@ impl Simulation {
             steps: self.steps,
             last_step: self.last_step,
             body_acceleration: self.physics.body_acceleration,
+            input_work: self.input_work,
         }
     }
 
     /// Continues from `state`, taken from a run of the same scene: the next
     /// steps repeat those that followed the snapshot, bit for bit.
     pub fn restore(&mut self, state: RunState) {
+        if self.steps == 0 {
+            // Still at the scene's t = 0: the budget starts from here.
+            self.start_energy_budget();
+        }
         self.cloud = state.cloud;
         self.time = state.time;
         self.steps = state.steps;
         self.last_step = state.last_step;
         self.physics.body_acceleration = state.body_acceleration;
+        self.input_work = state.input_work;
     }
 
     /// Support radius r_s, m.
@@ -374,7 +426,25 @@ impl Simulation {
                 break;
             }
         }
-        Ok(())
+        self.check_energy()
+    }
+
+    /// The energy budget's check (see [`crate::energy`]): Err where the run
+    /// has gained energy that no physical source supplied.
+    pub fn check_energy(&self) -> Result<(), SolverError> {
+        let Some(budget) = &self.energy_budget else {
+            return Ok(());
+        };
+        let now = self.install(crate::energy::measure);
+        match budget.excess(&now, self.input_work) {
+            None => Ok(()),
+            Some((gain, allowed)) => Err(SolverError::EnergyGrowth {
+                time: self.time,
+                gain,
+                allowed,
+                kinetic: now.kinetic,
+            }),
+        }
     }
 
     /// Takes one projection step of at most `dt_limit` seconds.
@@ -386,9 +456,16 @@ impl Simulation {
     /// `split_last`, a `dt_limit` between one and two stable steps is halved, so
     /// that a run towards an end time does not finish with a sliver of a step.
     fn take_step(&mut self, dt_limit: Real, split_last: bool) -> Result<StepReport, SolverError> {
+        if self.steps == 0 {
+            // E(0) from the state the run starts from (set up after `new`).
+            self.start_energy_budget();
+        }
         let pool = self.pool.pool();
         let report = pool.install(|| self.step_in_pool(dt_limit, split_last))?;
         self.last_step = report;
+        if self.steps.is_multiple_of(crate::energy::CHECK_EVERY) {
+            self.check_energy()?;
+        }
         Ok(report)
     }
 
@@ -448,7 +525,8 @@ impl Simulation {
         timings.interface = clock.lap();
 
         // 2. Time step.
-        let (natural_dt, mut limit) = time_step::limits(&self.cloud, &self.physics, &self.numerics);
+        let (natural_dt, mut limit, courant_dt) =
+            time_step::limits(&self.cloud, &self.physics, &self.numerics);
         let mut dt = natural_dt;
         let dt_limit = if split_last && natural_dt < dt_limit && dt_limit < 2.0 * natural_dt {
             0.5 * dt_limit
@@ -602,8 +680,11 @@ impl Simulation {
 
         timings.correction = clock.lap();
 
-        // 6. Particle shifting, tangential to interfaces and walls.
-        if self.numerics.shifting > 0.0 {
+        // 6. Particle shifting, tangential to interfaces and walls, by the
+        // fraction of a Courant step this step is: the shift per unit time
+        // does not depend on which limit set Δt (docs/method.md).
+        let shifting = self.numerics.shifting * (dt / courant_dt).min(1.0);
+        if shifting > 0.0 {
             shifting::shift(
                 &w.neighbours,
                 &mut self.cloud,
@@ -612,7 +693,7 @@ impl Simulation {
                 &self.domain,
                 radius,
                 spacing,
-                self.numerics.shifting,
+                shifting,
                 self.lattice_weight_sum,
                 &mut w.shift,
             );
@@ -629,6 +710,12 @@ impl Simulation {
             regularised: w.operators.regularised,
             limit,
         };
+        if self.energy_budget.is_some() {
+            let a = crate::energy::working_acceleration(self);
+            if a.norm_squared() > 0.0 {
+                self.input_work += dt * crate::energy::power(self, &a);
+            }
+        }
         self.time += dt;
         self.steps += 1;
         self.check(start_time)?;

@@ -23,27 +23,31 @@ pub enum TimeStepLimits {
     CommunicationPoint,
 }
 
-/// The largest stable Δt, s, and the limit that sets it.
+/// The largest stable Δt, s, the limit that sets it, and the Courant step
+/// cfl·δr/max|u| alone (infinite at rest).
 pub fn limits(
     cloud: &PointCloud,
     physics: &Physics,
     numerics: &Numerics,
-) -> (Real, TimeStepLimits) {
+) -> (Real, TimeStepLimits, Real) {
     let spacing = numerics.particle_spacing;
     let max_speed = cloud
         .velocity
         .par_iter()
         .map(|u| u.norm())
         .reduce(|| 0.0, Real::max);
+    let courant = if max_speed > 0.0 {
+        numerics.cfl * spacing / max_speed
+    } else {
+        Real::INFINITY
+    };
     let mut best = (Real::INFINITY, TimeStepLimits::Maximum);
     let mut consider = |dt: Real, which| {
         if dt < best.0 {
             best = (dt, which);
         }
     };
-    if max_speed > 0.0 {
-        consider(numerics.cfl * spacing / max_speed, TimeStepLimits::Courant);
-    }
+    consider(courant, TimeStepLimits::Courant);
     let body = physics.total_body_acceleration().norm();
     if body > 0.0 {
         consider(0.25 * (spacing / body).sqrt(), TimeStepLimits::BodyForce);
@@ -71,5 +75,5 @@ pub fn limits(
         );
     }
     consider(numerics.max_time_step, TimeStepLimits::Maximum);
-    best
+    (best.0, best.1, courant)
 }

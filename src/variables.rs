@@ -262,6 +262,13 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
             .into(),
         ),
         V::NumericsThreads => Value::Integer(numerics.threads as i64),
+        V::NumericsSeeding => Value::String(
+            match numerics.seeding {
+                crate::settings::Seeding::Conforming => "conforming",
+                crate::settings::Seeding::Lattice => "lattice",
+            }
+            .into(),
+        ),
         V::OutputVtkDir => Value::String(scene.output.vtk_dir.clone()),
         V::OutputVtkInterval => Value::Real(scene.output.vtk_interval),
         output_variables!() => return None,
@@ -375,6 +382,18 @@ pub fn set_scene_value(
             })
         }
         V::NumericsThreads => scene.numerics.threads = Some(count()?),
+        V::NumericsSeeding => {
+            scene.numerics.seeding = Some(match text()?.as_str() {
+                "conforming" => crate::settings::Seeding::Conforming,
+                "lattice" => crate::settings::Seeding::Lattice,
+                other => {
+                    return Err(SceneError {
+                        field: info.name.into(),
+                        message: format!("'{other}' is neither 'conforming' nor 'lattice'"),
+                    })
+                }
+            })
+        }
         V::OutputVtkDir => scene.output.vtk_dir = text()?,
         V::OutputVtkInterval => scene.output.vtk_interval = real()?,
         V::ContactAngleStatic | output_variables!() => {

@@ -36,12 +36,28 @@ fn error_of(text: &str) -> String {
 
 #[test]
 fn the_good_scene_parses_and_seeds_both_fluids() {
-    let scene = Scene::from_toml(GOOD).unwrap();
+    // On the lattice: every node of the box, a staircase disc.
+    let scene = Scene::from_toml(&GOOD.replace(
+        "particle_spacing = 0.05",
+        "particle_spacing = 0.05\nseeding = \"lattice\"",
+    ))
+    .unwrap();
     let cloud = scene.seed_points();
     assert_eq!(cloud.len(), 20 * 40);
     let inside = cloud.count(mpldd::points::DISPERSED);
     // A disc of radius 0.25 on a lattice of 0.05: about π·25 = 78.5 points.
     assert!((70..=88).contains(&inside), "{inside} points of fluid 2");
+
+    // Conforming (the default): rings along the circle, one point per δr².
+    let scene = Scene::from_toml(GOOD).unwrap();
+    let cloud = scene.seed_points();
+    let inside = cloud.count(mpldd::points::DISPERSED);
+    assert!((77..=80).contains(&inside), "{inside} points of fluid 2");
+    assert!(
+        (cloud.len() as f64 / 800.0 - 1.0).abs() < 0.02,
+        "{} points",
+        cloud.len()
+    );
 }
 
 #[test]

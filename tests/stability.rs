@@ -62,3 +62,39 @@ max_time_step = 0.01
     );
     assert!(last < after_first, "energy {last} from {after_first}");
 }
+
+/// The energy budget (src/energy.rs): a droplet at rest keeps within it for
+/// a thousand steps; velocities that no source supplied are refused with an
+/// error that names the cause, and the same run is fine again without them.
+#[test]
+fn energy_from_nowhere_is_refused() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cases/static_droplet.toml"
+    ))
+    .unwrap();
+    let mut scene = common::scene(&text);
+    scene.set("numerics.particle_spacing", "0.04").unwrap();
+    let mut sim = scene.build();
+    sim.advance_to(0.5, |_| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    sim.check_energy().unwrap();
+    let state = sim.snapshot();
+    // A kick of 1 m/s everywhere: ½·ρ·area·u² = 0.5 J/m from nowhere,
+    // against an allowance of 80 % of it plus 2 % of the surface energy
+    // σ·2πR = 1.6 J/m for measuring the interface.
+    for u in sim.cloud.velocity.iter_mut() {
+        u[0] += 1.0;
+    }
+    let e = sim.check_energy().expect_err("a kick from nowhere passed");
+    assert!(matches!(
+        e,
+        mpldd::simulation::SolverError::EnergyGrowth { .. }
+    ));
+    assert!(e.is_instability());
+    let message = e.to_string();
+    assert!(message.contains("mechanical energy grew"), "{message}");
+    println!("{message}");
+    sim.restore(state);
+    sim.check_energy().unwrap();
+}

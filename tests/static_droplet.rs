@@ -1,6 +1,7 @@
 //! Case 5 at coarse resolution: a circular droplet at rest (R = 0.25 m,
-//! σ = 1 N/m, 12 points per radius). The Laplace pressure σ/R and small,
-//! non-growing spurious currents (method.md, "Surface tension").
+//! σ = 1 N/m, 12 points per radius, conforming seeding). The Laplace pressure σ/R
+//! within 1 % and spurious currents below 10⁻³ of the capillary speed,
+//! not growing (cases.md, case 5; method.md, "Surface tension").
 
 use mpldd::observables::Observables;
 use mpldd::scene::Scene;
@@ -25,8 +26,11 @@ fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
         jumps.push(o.pressure_jump);
         speeds.push(o.max_speed);
     }
-    let o = sim.install(Observables::measure);
-    let radius = (o.area / std::f64::consts::PI).sqrt();
+    // The droplet's area is what its points carry, N₂·δr² (the contour's
+    // area is smoothed low by about 0.7 % here: observables::contour).
+    let spacing = sim.numerics.particle_spacing;
+    let area = sim.cloud.count(mpldd::points::DISPERSED) as f64 * spacing * spacing;
+    let radius = (area / std::f64::consts::PI).sqrt();
     (jumps, speeds, radius, sim.time)
 }
 
@@ -48,12 +52,13 @@ fn laplace_pressure_and_spurious_currents_at_density_ratio_1() {
         speeds.len(),
         100.0 * error
     );
+    // cases.md's targets: within 1 %, below 1e-3 and not growing.
     assert!(
-        error.abs() < 0.02,
+        error.abs() < 0.01,
         "Laplace pressure off by {:.2} %",
         100.0 * error
     );
-    assert!(late_max < 5e-3, "spurious currents {late_max:.2e}");
+    assert!(late_max < 1e-3, "spurious currents {late_max:.2e}");
     assert!(
         late_max <= 1.2 * early_max,
         "spurious currents grow: {early_max:.2e} -> {late_max:.2e}"
@@ -81,12 +86,12 @@ fn laplace_pressure_at_density_ratio_1000() {
         late_max / heavy
     );
     assert!(
-        error.abs() < 0.03,
+        error.abs() < 0.01,
         "Laplace pressure off by {:.2} %",
         100.0 * error
     );
     assert!(
-        late_max / light < 5e-3,
+        late_max / heavy < 1e-3,
         "spurious currents {late_max:.2e} m/s"
     );
     assert!(

@@ -634,17 +634,21 @@ impl Instance {
             Err(e) => {
                 self.last_successful_time = run.simulation.time;
                 self.terminated = true;
-                self.state = State::StepFailed;
-                self.log(
-                    Category::Discard,
-                    Status::Discard,
-                    &format!(
-                        "{F}: the step from t = {current} to {end} could not be completed: {e}; \
-                         the run stopped at t = {}",
-                        self.last_successful_time
-                    ),
+                let message = format!(
+                    "{F}: the step from t = {current} to {end} could not be completed: {e}; \
+                     the run stopped at t = {}",
+                    self.last_successful_time
                 );
-                Status::Discard
+                if e.is_instability() {
+                    // The state is no longer a flow: nothing to continue from.
+                    self.state = State::Error;
+                    self.log(Category::Error, Status::Error, &message);
+                    Status::Error
+                } else {
+                    self.state = State::StepFailed;
+                    self.log(Category::Discard, Status::Discard, &message);
+                    Status::Discard
+                }
             }
         }
     }

@@ -29,7 +29,12 @@ def test_densities_gravity_and_spacing_change_the_result():
     stronger = final({"gravity_y": -2.0})
     assert stronger["fluid2.centroid_y"] < base["fluid2.centroid_y"] - 0.005
     finer = final({"numerics.particle_spacing": 0.025})
-    assert finer["solver.points"] == 4 * base["solver.points"]
+    # Conforming seeding puts rings along the blob's circle: about 4x the points.
+    assert abs(finer["solver.points"] / (4 * base["solver.points"]) - 1) < 0.02
+    # On the lattice, exactly 4x.
+    coarse = final({"numerics.seeding": "lattice"})
+    fine = final({"numerics.seeding": "lattice", "numerics.particle_spacing": 0.025})
+    assert fine["solver.points"] == 4 * coarse["solver.points"]
     implicit = final({"numerics.viscosity": "implicit"})
     assert implicit["solver.steps"] != base["solver.steps"]
 

@@ -1,0 +1,164 @@
+//! The mechanical energy budget of a run: the invariant "kinetic energy
+//! bounded by its physical source" of cases.md ("Stability under hard
+//! cases"), which turns a run going unstable into a clear error instead of a
+//! flow that silently fills with noise.
+//!
+//! E = kinetic + potential (−Σ m g·x) + σ × (length of the fluid–fluid
+//! interface). Viscosity only dissipates, so E(t) ≤ E(0) + W(t), with W the
+//! work of the input acceleration a(t) (∫ Σ m a·u dt). A run whose E exceeds
+//! that by more than [`TOLERANCE`] of the energy in play has gained energy
+//! that no physical source supplied. Moving walls do work that is not
+//! accounted, so scenes with them are not checked.
+
+use crate::math::{Real, Vector, DIM};
+use crate::observables::contour::phase_contour;
+use crate::points::DISPERSED;
+use crate::simulation::Simulation;
+
+/// Allowed gain, as a fraction of the energy in play (kinetic energy,
+/// potential energy released, input work). The first-order time stepping
+/// gains energy where Δt is large: the falling blob at δr = 0.05 with
+/// implicit viscosity (Δt = 0.056 s) gains 52 % of it in its first step, 19 %
+/// after six. A run gone unstable gains all of it (the static droplet at
+/// density ratio 1000 and Laplace number 25 000: 102 %).
+pub const TOLERANCE: Real = 0.8;
+
+/// Allowed gain for measuring the interface length, as a fraction of the
+/// surface energy: the contour's length is accurate to about 1 % at the
+/// contour's kernel radius of 4 δr (observables::contour), and only its change
+/// between two instants counts.
+pub const SURFACE_ACCURACY: Real = 0.02;
+
+/// Steps between checks (and at the end of every `advance_to`).
+pub const CHECK_EVERY: u64 = 64;
+
+/// The parts of E at one instant, J/m (per unit depth in 2D).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Σ ½ m |u|².
+    pub kinetic: Real,
+    /// −Σ m g·x (0 where gravity runs along a periodic axis: its work is
+    /// integrated with the inputs' instead).
+    pub potential: Real,
+    /// σ × interface length (0 without surface tension).
+    pub surface: Real,
+}
+
+impl Energy {
+    /// The sum of the parts.
+    pub fn total(&self) -> Real {
+        self.kinetic + self.potential + self.surface
+    }
+}
+
+/// Whether gravity's potential is single-valued in this run (it is not
+/// along a periodic axis).
+fn has_potential(simulation: &Simulation) -> bool {
+    let g = simulation.physics.gravity;
+    (0..DIM).all(|a| !simulation.domain.periodic[a] || g[a] == 0.0)
+}
+
+/// Whether the budget can be checked: no wall moves.
+pub fn checkable(simulation: &Simulation) -> bool {
+    simulation
+        .walls
+        .segments
+        .iter()
+        .all(|s| s.velocity.norm_squared() == 0.0)
+}
+
+/// The acceleration whose work is integrated (not a potential): a(t), plus g
+/// where it runs along a periodic axis.
+pub fn working_acceleration(simulation: &Simulation) -> Vector {
+    let a = simulation.physics.body_acceleration;
+    if has_potential(simulation) {
+        a
+    } else {
+        a + simulation.physics.gravity
+    }
+}
+
+/// Σ m a·u, W/m: the power of acceleration `a` on the current velocities.
+pub fn power(simulation: &Simulation, a: &Vector) -> Real {
+    let volume = simulation.numerics.particle_spacing.powi(DIM as i32);
+    let c = &simulation.cloud;
+    c.velocity
+        .iter()
+        .zip(&c.density)
+        .map(|(u, rho)| rho * volume * a.dot(u))
+        .sum()
+}
+
+/// E of the run now.
+pub fn measure(simulation: &Simulation) -> Energy {
+    let c = &simulation.cloud;
+    let spacing = simulation.numerics.particle_spacing;
+    let volume = spacing.powi(DIM as i32);
+    let g = simulation.physics.gravity;
+    let potential_on = has_potential(simulation);
+    let (mut kinetic, mut potential) = (0.0, 0.0);
+    for i in 0..c.len() {
+        let m = c.density[i] * volume;
+        kinetic += 0.5 * m * c.velocity[i].norm_squared();
+        if potential_on {
+            potential -= m * g.dot(&c.position[i]);
+        }
+    }
+    let surface = match simulation.physics.surface_tension.filter(|s| s.sigma > 0.0) {
+        Some(st) if c.count(DISPERSED) > 0 => {
+            let inside: Vec<bool> = c.phase.iter().map(|&p| p == DISPERSED).collect();
+            let contour = phase_contour(
+                &c.position,
+                &inside,
+                &simulation.domain,
+                spacing,
+                4.0 * spacing,
+            );
+            st.sigma * contour.perimeter
+        }
+        _ => 0.0,
+    };
+    Energy {
+        kinetic,
+        potential,
+        surface,
+    }
+}
+
+/// The start of the budget: E(0) and the scale below which gains are noise.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Budget {
+    /// E at the start of the run.
+    pub initial: Energy,
+    /// Absolute floor of the allowed gain, J/m (a run at rest with no source).
+    pub floor: Real,
+}
+
+impl Budget {
+    /// The budget of a run from its current (initial) state.
+    pub fn start(simulation: &Simulation) -> Budget {
+        let initial = measure(simulation);
+        let c = &simulation.cloud;
+        let volume = simulation.numerics.particle_spacing.powi(DIM as i32);
+        let mass: Real = c.density.iter().map(|rho| rho * volume).sum();
+        let height = simulation.domain.extent().norm();
+        let g = simulation.physics.gravity.norm();
+        // A millionth of what gravity could release over the box, plus the
+        // kinetic energy of everything moving at 1e-6 m/s.
+        let floor =
+            1e-6 * (mass * g * height + initial.surface + initial.kinetic) + 0.5 * mass * 1e-12;
+        Budget { initial, floor }
+    }
+
+    /// The gain E(t) − E(0) − W beyond what is allowed, with `now` = E(t)
+    /// and `work` = W(t); None while within the budget.
+    pub fn excess(&self, now: &Energy, work: Real) -> Option<(Real, Real)> {
+        let gain = now.total() - self.initial.total() - work;
+        let in_play = self.initial.kinetic.max(now.kinetic)
+            + (self.initial.potential - now.potential).abs()
+            + work.abs();
+        let measuring = SURFACE_ACCURACY * self.initial.surface.max(now.surface);
+        let allowed = TOLERANCE * in_play + measuring + self.floor;
+        (gain > allowed).then_some((gain, allowed))
+    }
+}
