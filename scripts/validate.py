@@ -57,16 +57,24 @@ def _logger(component, instance_name, status, category, message):
 
 def run_to_end(scene, stop, interval, values):
     """Like `run`, but a run the unit stops (fmi2Error or fmi2Discard) gives
-    (None, wall, the unit's log line saying why) instead of raising."""
+    what was recorded up to the stop (None if nothing), the wall time and the
+    unit's log line saying why, instead of raising."""
     LOG.clear()
     lines = LOG
+    recorded = []
+
+    def keep(_, recorder):
+        recorded[:] = [recorder]
+        return True
+
     started = time.perf_counter()
     try:
         result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
-                              start_values=values, logger=_logger)
+                              start_values=values, logger=_logger, step_finished=keep)
     except Exception:
         why = next((line for line in reversed(lines) if "could not be completed" in line), lines[-1:])
-        return None, time.perf_counter() - started, why
+        partial = recorded[0].result() if recorded else None
+        return partial, time.perf_counter() - started, why
     why = next((line for line in reversed(lines) if "could not be completed" in line), None)
     return result, time.perf_counter() - started, why
 
@@ -206,16 +214,18 @@ def static_droplet(spacings, ratio):
 def square_droplet(spacings):
     rows, runs = [], []
     for dr in spacings:
-        try:
-            result, wall = run("square_droplet", 1.4, 0.005, {"numerics.particle_spacing": dr})
-        except Exception as error:
-            rows.append(f"| {dr:g} | – | – | – | – | – | – | stopped: {error} |")
+        result, wall, why = run_to_end("square_droplet", 1.4, 0.005, {"numerics.particle_spacing": dr})
+        if result is None:
+            rows.append(f"| {dr:g} | – | – | {wall:.1f} | – | – | – | stopped: {why} |")
             continue
         reached = stopped_early(result, 1.4)
-        if reached is not None:
+        if reached is not None or isinstance(why, str):
+            t, width = result["time"], result["fluid2.width"]
+            peak = t[np.argmax(width)]
+            reason = why.split("completed: ", 1)[-1].split(";")[0] if isinstance(why, str) else "stopped"
             rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
-                        f"{wall:.1f} | – | – | – | stopped at t = {reached:.3f} s: fmi2Discard, "
-                        "the pressure solve did not converge |")
+                        f"{wall:.1f} | – | (widest at t = {peak:.3f} s) | – | stopped at t = {t[-1]:.3f} s: "
+                        f"{reason} |")
             runs.append((dr, result))
             continue
         t, width, area = result["time"], result["fluid2.width"], result["fluid2.area"]
@@ -252,7 +262,7 @@ def hard_cases():
 
     def row(name, scene, stop, interval, values, check):
         result, wall, why = run_to_end(scene, stop, interval, values)
-        if result is None or stopped_early(result, stop) is not None:
+        if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
             reached = "–" if result is None else f"{result['time'][-1]:.3f}"
             reason = why if isinstance(why, str) else "stopped"
             reason = reason.split(": ", 1)[-1]
@@ -329,6 +339,10 @@ def cost_plot(hysing_runs):
 
 def main():
     PLOTS.mkdir(parents=True, exist_ok=True)
+    if "--only-square" in sys.argv:
+        # A look at the square droplet alone (prints its table; writes its plot).
+        print("\n".join(square_droplet([0.005, 0.00375, 0.0025])))
+        return
     started = time.perf_counter()
     h1_spacings = [0.04, 0.02] if QUICK else [0.04, 0.0286, 0.02]
     h1_rows, h1_runs = hysing(1, h1_spacings)

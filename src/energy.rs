@@ -24,10 +24,11 @@ use crate::simulation::Simulation;
 pub const TOLERANCE: Real = 0.8;
 
 /// Allowed gain for measuring the interface length, as a fraction of the
-/// surface energy: the contour's length is accurate to about 1 % at the
-/// contour's kernel radius of 4 δr (observables::contour), and only its change
-/// between two instants counts.
-pub const SURFACE_ACCURACY: Real = 0.02;
+/// surface energy: the contour's length is accurate to about 1 % on smooth
+/// shapes at its kernel radius of 4 δr (observables::contour), but the
+/// smoothing cuts corners: the square droplet's initial length comes out
+/// about 6 % short (at 2 % its rounding off read as a gain and stopped it).
+pub const SURFACE_ACCURACY: Real = 0.1;
 
 /// Steps between checks (and at the end of every `advance_to`).
 pub const CHECK_EVERY: u64 = 64;

@@ -80,11 +80,11 @@ fn energy_from_nowhere_is_refused() {
         .unwrap_or_else(|e| panic!("{e}"));
     sim.check_energy().unwrap();
     let state = sim.snapshot();
-    // A kick of 1 m/s everywhere: ½·ρ·area·u² = 0.5 J/m from nowhere,
-    // against an allowance of 80 % of it plus 2 % of the surface energy
-    // σ·2πR = 1.6 J/m for measuring the interface.
+    // A kick of 2 m/s everywhere: ½·ρ·area·u² = 2 J/m from nowhere, against
+    // an allowance of 80 % of it plus 10 % of the surface energy σ·2πR =
+    // 1.6 J/m for measuring the interface.
     for u in sim.cloud.velocity.iter_mut() {
-        u[0] += 1.0;
+        u[0] += 2.0;
     }
     let e = sim.check_energy().expect_err("a kick from nowhere passed");
     assert!(matches!(
