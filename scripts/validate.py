@@ -34,18 +34,6 @@ HYSING = {1: dict(y3=1.0817, vmax=0.2417, cmin=0.9013, series="c1g3l4"),
 T4 = 1.2988
 
 
-def run(scene, stop, interval, values, vtk=None):
-    """Simulates a scene's FMU; returns the result and the wall time."""
-    values = dict(values)
-    if vtk:
-        values["output.vtk_dir"] = vtk
-        values["output.vtk_interval"] = stop
-    started = time.perf_counter()
-    result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
-                          start_values=values)
-    return result, time.perf_counter() - started
-
-
 # The unit's log lines of the current run. FMPy's C logger proxy keeps the
 # first Python logger of the process, so there is one, writing here.
 LOG = []
@@ -55,12 +43,24 @@ def _logger(component, instance_name, status, category, message):
     LOG.append(message.decode(errors="replace") if isinstance(message, bytes) else str(message))
 
 
+def run(scene, stop, interval, values, vtk=None, step_finished=None):
+    """Simulates a scene's FMU; returns the result and the wall time. The
+    unit's log lines of the run are in LOG."""
+    values = dict(values)
+    if vtk:
+        values["output.vtk_dir"] = vtk
+        values["output.vtk_interval"] = stop
+    LOG.clear()
+    started = time.perf_counter()
+    result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
+                          start_values=values, logger=_logger, step_finished=step_finished)
+    return result, time.perf_counter() - started
+
+
 def run_to_end(scene, stop, interval, values):
     """Like `run`, but a run the unit stops (fmi2Error or fmi2Discard) gives
     what was recorded up to the stop (None if nothing), the wall time and the
     unit's log line saying why, instead of raising."""
-    LOG.clear()
-    lines = LOG
     recorded = []
 
     def keep(_, recorder):
@@ -69,14 +69,13 @@ def run_to_end(scene, stop, interval, values):
 
     started = time.perf_counter()
     try:
-        result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
-                              start_values=values, logger=_logger, step_finished=keep)
+        result, wall = run(scene, stop, interval, values, step_finished=keep)
     except Exception:
-        why = next((line for line in reversed(lines) if "could not be completed" in line), lines[-1:])
+        why = next((line for line in reversed(LOG) if "could not be completed" in line), LOG[-1:])
         partial = recorded[0].result() if recorded else None
         return partial, time.perf_counter() - started, why
-    why = next((line for line in reversed(lines) if "could not be completed" in line), None)
-    return result, time.perf_counter() - started, why
+    why = next((line for line in reversed(LOG) if "could not be completed" in line), None)
+    return result, wall, why
 
 
 def stopped_early(result, stop):

@@ -11,7 +11,7 @@
 //! accounted, so scenes with them are not checked.
 
 use crate::math::{Real, Vector, DIM};
-use crate::observables::contour::phase_contour;
+use crate::observables::dispersed_contour;
 use crate::points::DISPERSED;
 use crate::simulation::Simulation;
 
@@ -25,7 +25,7 @@ pub const TOLERANCE: Real = 0.8;
 
 /// Allowed gain for measuring the interface length, as a fraction of the
 /// surface energy: the contour's length is accurate to about 1 % on smooth
-/// shapes at its kernel radius of 4 δr (observables::contour), but the
+/// shapes at its kernel radius (observables::CONTOUR_RADIUS), but the
 /// smoothing cuts corners: the square droplet's initial length comes out
 /// about 6 % short (at 2 % its rounding off read as a gain and stopped it).
 pub const SURFACE_ACCURACY: Real = 0.1;
@@ -106,17 +106,7 @@ pub fn measure(simulation: &Simulation) -> Energy {
         }
     }
     let surface = match simulation.physics.surface_tension.filter(|s| s.sigma > 0.0) {
-        Some(st) if c.count(DISPERSED) > 0 => {
-            let inside: Vec<bool> = c.phase.iter().map(|&p| p == DISPERSED).collect();
-            let contour = phase_contour(
-                &c.position,
-                &inside,
-                &simulation.domain,
-                spacing,
-                4.0 * spacing,
-            );
-            st.sigma * contour.perimeter
-        }
+        Some(st) if c.count(DISPERSED) > 0 => st.sigma * dispersed_contour(simulation).perimeter,
         _ => 0.0,
     };
     Energy {

@@ -187,12 +187,12 @@ fn ring_points(c: &Circle, spacing: Real) -> Vec<Vector> {
     }
     let mut out = Vec::new();
     for (k, &r) in radii.iter().enumerate() {
-        let count = (2.0 * std::f64::consts::PI * r / spacing).round().max(1.0) as usize;
-        let count = if r == 0.0 { 1 } else { count };
-        if count == 1 {
+        if r == 0.0 {
             out.push(centre);
             continue;
         }
+        // Every ring left has r > δr/4, so at least two points.
+        let count = (2.0 * std::f64::consts::PI * r / spacing).round() as usize;
         let turn = if k % 2 == 1 { 0.5 } else { 0.0 };
         for m in 0..count {
             let angle = 2.0 * std::f64::consts::PI * (m as Real + turn) / count as Real;

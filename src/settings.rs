@@ -85,14 +85,13 @@ pub struct Numerics {
 }
 
 /// How a scene's initial points are placed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Seeding {
     /// A square lattice everywhere: a circle's boundary is a staircase of points.
     Lattice,
-    /// Rings of points along every circle region's boundary (three layers on
-    /// each side), the lattice elsewhere: the interface starts smooth.
-    #[default]
+    /// Rings of points filling every circle region and three layers around
+    /// it, the lattice elsewhere: the interface starts smooth.
     Conforming,
 }
 

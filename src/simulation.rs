@@ -426,7 +426,12 @@ impl Simulation {
                 break;
             }
         }
-        self.check_energy()
+        // The last step checked already where it was one of every CHECK_EVERY.
+        if self.steps.is_multiple_of(crate::energy::CHECK_EVERY) {
+            Ok(())
+        } else {
+            self.check_energy()
+        }
     }
 
     /// The energy budget's check (see [`crate::energy`]): Err where the run
@@ -563,15 +568,6 @@ impl Simulation {
                     &w.interface.fraction,
                     &mut w.acceleration,
                 );
-                if let Some(csf) = csf {
-                    csf.tension.add_csf_acceleration(
-                        &w.operators,
-                        &w.neighbours,
-                        &self.cloud,
-                        &w.boundary,
-                        &mut w.acceleration,
-                    );
-                }
                 w.predicted
                     .par_iter_mut()
                     .zip(self.cloud.velocity.par_iter())
@@ -602,23 +598,18 @@ impl Simulation {
                         residual: report.relative_residual,
                     });
                 }
-                if let Some(csf) = csf {
-                    // The surface force after the implicit viscous step (split).
-                    w.acceleration.clear();
-                    w.acceleration.resize(n, Vector::zeros());
-                    csf.tension.add_csf_acceleration(
-                        &w.operators,
-                        &w.neighbours,
-                        &self.cloud,
-                        &w.boundary,
-                        &mut w.acceleration,
-                    );
-                    w.predicted
-                        .par_iter_mut()
-                        .zip(w.acceleration.par_iter())
-                        .for_each(|(ustar, acc)| *ustar += dt * acc);
-                }
             }
+        }
+        // The continuum surface force, after the viscous step of either scheme.
+        if let Some(csf) = csf {
+            csf.tension.apply_csf(
+                &w.operators,
+                &w.neighbours,
+                &self.cloud,
+                &w.boundary,
+                dt,
+                &mut w.predicted,
+            );
         }
 
         timings.prediction = clock.lap();

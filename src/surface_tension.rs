@@ -119,17 +119,18 @@ impl InterfaceTension {
         }
     }
 
-    /// The continuum surface force per unit mass, σκ∇χ/ρ_i, at each point (zero
-    /// away from the interface), added to `acceleration` (m/s²).
-    pub fn add_csf_acceleration(
+    /// Applies the continuum surface force per unit mass, σκ∇χ/ρ_i (zero away
+    /// from the interface), for `dt` to `velocity`.
+    pub fn apply_csf(
         &self,
         operators: &Operators,
         neighbours: &Neighbours,
         cloud: &PointCloud,
         boundary: &[BoundaryPoint],
-        acceleration: &mut [Vector],
+        dt: Real,
+        velocity: &mut [Vector],
     ) {
-        acceleration.par_iter_mut().enumerate().for_each(|(i, a)| {
+        velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
             if self.jump[i] == 0.0 {
                 return;
             }
@@ -137,7 +138,7 @@ impl InterfaceTension {
             let gradient = operators.gradient_at(neighbours, i, |j| {
                 (phase_of(cloud, boundary, j) == DISPERSED) as u8 as Real - chi_i
             });
-            *a += self.jump[i] * gradient / cloud.density[i];
+            *u += dt * self.jump[i] * gradient / cloud.density[i];
         });
     }
 }

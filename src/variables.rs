@@ -5,7 +5,6 @@
 
 use crate::math::Real;
 use crate::scene::{ContactAngleSpec, Scene, SceneError, SurfaceTensionSpec};
-use crate::settings::{PressureGuess, SurfaceTensionModel, ViscosityScheme};
 
 /// FMI base type of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -165,6 +164,14 @@ impl Value {
     }
 }
 
+/// A setting's keyword, as the scene file spells it (its serde name).
+fn keyword<T: serde::Serialize>(setting: &T) -> Value {
+    match toml::Value::try_from(setting) {
+        Ok(toml::Value::String(name)) => Value::String(name),
+        other => unreachable!("a setting's keyword is a string, got {other:?}"),
+    }
+}
+
 fn type_error(variable: Variable, value: &Value) -> SceneError {
     SceneError {
         field: variable.name().into(),
@@ -207,30 +214,19 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::AccelerationY => Value::Real(scene.body_acceleration[1]),
         V::EffectsSurfaceTension => Value::Boolean(scene.effects.surface_tension),
         V::Sigma => Value::Real(scene.surface_tension.as_ref().map_or(0.0, |s| s.sigma)),
-        V::SurfaceTensionModel => Value::String(
-            match scene
+        V::SurfaceTensionModel => keyword(
+            &scene
                 .surface_tension
                 .as_ref()
                 .map(|s| s.model)
-                .unwrap_or_default()
-            {
-                SurfaceTensionModel::Jump => "jump",
-                SurfaceTensionModel::Csf => "csf",
-            }
-            .into(),
+                .unwrap_or_default(),
         ),
-        V::SurfaceTensionInitialGuess => Value::String(
-            match scene
+        V::SurfaceTensionInitialGuess => keyword(
+            &scene
                 .surface_tension
                 .as_ref()
                 .map(|s| s.initial_guess)
-                .unwrap_or_default()
-            {
-                PressureGuess::None => "none",
-                PressureGuess::YoungLaplace => "young_laplace",
-                PressureGuess::Printed => "printed",
-            }
-            .into(),
+                .unwrap_or_default(),
         ),
         V::EffectsContactAngle => Value::Boolean(scene.effects.contact_angle),
         V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
@@ -247,28 +243,10 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::NumericsCfl => Value::Real(numerics.cfl),
         V::NumericsMaxTimeStep => Value::Real(numerics.max_time_step.min(Real::MAX)),
         V::NumericsShifting => Value::Real(numerics.shifting),
-        V::NumericsViscosity => Value::String(
-            match numerics.viscosity {
-                ViscosityScheme::Explicit => "explicit",
-                ViscosityScheme::Implicit => "implicit",
-            }
-            .into(),
-        ),
-        V::NumericsLaplacian => Value::String(
-            match numerics.laplacian {
-                crate::operators::LaplacianKind::Ldd => "ldd",
-                crate::operators::LaplacianKind::Corrected => "corrected",
-            }
-            .into(),
-        ),
+        V::NumericsViscosity => keyword(&numerics.viscosity),
+        V::NumericsLaplacian => keyword(&numerics.laplacian),
         V::NumericsThreads => Value::Integer(numerics.threads as i64),
-        V::NumericsSeeding => Value::String(
-            match numerics.seeding {
-                crate::settings::Seeding::Conforming => "conforming",
-                crate::settings::Seeding::Lattice => "lattice",
-            }
-            .into(),
-        ),
+        V::NumericsSeeding => keyword(&numerics.seeding),
         V::OutputVtkDir => Value::String(scene.output.vtk_dir.clone()),
         V::OutputVtkInterval => Value::Real(scene.output.vtk_interval),
         output_variables!() => return None,
@@ -310,6 +288,24 @@ pub fn set_scene_value(
         Value::String(s) => Ok(s.trim().to_string()),
         _ => Err(type_error(variable, &value)),
     };
+    // A setting named by its keyword, read as the scene file reads it.
+    fn from_keyword<T: serde::de::DeserializeOwned>(
+        field: &str,
+        text: &str,
+    ) -> Result<T, SceneError> {
+        use serde::de::IntoDeserializer;
+        T::deserialize(text.into_deserializer()).map_err(|e: serde::de::value::Error| {
+            // serde says "unknown variant `x`, expected `a` or `b`": keep what it expects.
+            let e = e.to_string();
+            let expected = e
+                .split_once(", expected ")
+                .map_or(e.as_str(), |(_, tail)| tail);
+            SceneError {
+                field: field.into(),
+                message: format!("'{text}' is not one of its keywords; expected {expected}"),
+            }
+        })
+    }
     match variable {
         V::Fluid1Density => scene.fluid1.density = real()?,
         V::Fluid1Viscosity => scene.fluid1.viscosity = real()?,
@@ -321,30 +317,9 @@ pub fn set_scene_value(
         V::AccelerationY => scene.body_acceleration[1] = real()?,
         V::EffectsSurfaceTension => scene.effects.surface_tension = boolean()?,
         V::Sigma => surface_tension(scene).sigma = real()?,
-        V::SurfaceTensionModel => {
-            surface_tension(scene).model = match text()?.as_str() {
-                "jump" => SurfaceTensionModel::Jump,
-                "csf" => SurfaceTensionModel::Csf,
-                other => {
-                    return Err(SceneError {
-                        field: info.name.into(),
-                        message: format!("'{other}' is neither 'jump' nor 'csf'"),
-                    })
-                }
-            }
-        }
+        V::SurfaceTensionModel => surface_tension(scene).model = from_keyword(info.name, &text()?)?,
         V::SurfaceTensionInitialGuess => {
-            surface_tension(scene).initial_guess = match text()?.as_str() {
-                "none" => PressureGuess::None,
-                "young_laplace" => PressureGuess::YoungLaplace,
-                "printed" => PressureGuess::Printed,
-                other => {
-                    return Err(SceneError {
-                        field: info.name.into(),
-                        message: format!("'{other}' is none of 'none', 'young_laplace', 'printed'"),
-                    })
-                }
-            }
+            surface_tension(scene).initial_guess = from_keyword(info.name, &text()?)?
         }
         V::EffectsContactAngle => scene.effects.contact_angle = boolean()?,
         V::ContactAngleAdvancing => contact_angle(scene).advancing = real()?,
@@ -357,43 +332,10 @@ pub fn set_scene_value(
         V::NumericsCfl => scene.numerics.cfl = Some(real()?),
         V::NumericsMaxTimeStep => scene.numerics.max_time_step = Some(real()?),
         V::NumericsShifting => scene.numerics.shifting = Some(real()?),
-        V::NumericsViscosity => {
-            scene.numerics.viscosity = Some(match text()?.as_str() {
-                "explicit" => ViscosityScheme::Explicit,
-                "implicit" => ViscosityScheme::Implicit,
-                other => {
-                    return Err(SceneError {
-                        field: info.name.into(),
-                        message: format!("'{other}' is neither 'explicit' nor 'implicit'"),
-                    })
-                }
-            })
-        }
-        V::NumericsLaplacian => {
-            scene.numerics.laplacian = Some(match text()?.as_str() {
-                "ldd" => crate::operators::LaplacianKind::Ldd,
-                "corrected" => crate::operators::LaplacianKind::Corrected,
-                other => {
-                    return Err(SceneError {
-                        field: info.name.into(),
-                        message: format!("'{other}' is neither 'ldd' nor 'corrected'"),
-                    })
-                }
-            })
-        }
+        V::NumericsViscosity => scene.numerics.viscosity = Some(from_keyword(info.name, &text()?)?),
+        V::NumericsLaplacian => scene.numerics.laplacian = Some(from_keyword(info.name, &text()?)?),
         V::NumericsThreads => scene.numerics.threads = Some(count()?),
-        V::NumericsSeeding => {
-            scene.numerics.seeding = Some(match text()?.as_str() {
-                "conforming" => crate::settings::Seeding::Conforming,
-                "lattice" => crate::settings::Seeding::Lattice,
-                other => {
-                    return Err(SceneError {
-                        field: info.name.into(),
-                        message: format!("'{other}' is neither 'conforming' nor 'lattice'"),
-                    })
-                }
-            })
-        }
+        V::NumericsSeeding => scene.numerics.seeding = Some(from_keyword(info.name, &text()?)?),
         V::OutputVtkDir => scene.output.vtk_dir = text()?,
         V::OutputVtkInterval => scene.output.vtk_interval = real()?,
         V::ContactAngleStatic | output_variables!() => {
@@ -458,6 +400,53 @@ mod tests {
             let value = scene_value(&scene, v).unwrap();
             set_scene_value(&mut scene, v, value.clone()).unwrap();
             assert_eq!(scene_value(&scene, v).unwrap(), value, "{}", v.name());
+        }
+    }
+}
+
+#[cfg(test)]
+mod keyword_tests {
+    use super::*;
+
+    /// Each string parameter reads back the keyword it was set to (the scene
+    /// file's spelling), and refuses an unknown one naming the variable and
+    /// the value; the scene keeps what it had.
+    #[test]
+    fn string_parameters_take_their_keywords() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/cases/static_droplet.toml"
+        ))
+        .unwrap();
+        let mut scene = Scene::from_toml(&text).unwrap();
+        for (variable, keywords) in [
+            (Variable::SurfaceTensionModel, &["csf", "jump"][..]),
+            (
+                Variable::SurfaceTensionInitialGuess,
+                &["young_laplace", "printed", "none"],
+            ),
+            (Variable::NumericsViscosity, &["explicit", "implicit"]),
+            (Variable::NumericsLaplacian, &["corrected", "ldd"]),
+            (Variable::NumericsSeeding, &["lattice", "conforming"]),
+        ] {
+            for keyword in keywords {
+                set_scene_value(&mut scene, variable, Value::String(format!(" {keyword} ")))
+                    .unwrap();
+                assert_eq!(
+                    scene_value(&scene, variable),
+                    Some(Value::String(keyword.to_string())),
+                    "{}",
+                    variable.name()
+                );
+            }
+            let e = set_scene_value(&mut scene, variable, Value::String("hexagonal".into()))
+                .expect_err("an unknown keyword passed");
+            assert_eq!(e.field, variable.name());
+            assert!(e.message.contains("hexagonal"), "{}", e.message);
+            assert_eq!(
+                scene_value(&scene, variable),
+                Some(Value::String(keywords.last().unwrap().to_string()))
+            );
         }
     }
 }

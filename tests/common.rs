@@ -24,3 +24,11 @@ condition = "no_slip"
 pub fn scene(text: &str) -> Scene {
     Scene::from_toml(text).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// The scene `cases/<name>.toml` of this repository.
+pub fn case(name: &str) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(format!("{name}.toml"));
+    Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}

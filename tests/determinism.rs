@@ -4,12 +4,7 @@
 mod common;
 
 fn run(threads: usize) -> (Vec<mpldd::math::Vector>, Vec<f64>) {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/falling_blob.toml"
-    ))
-    .unwrap();
-    let mut scene = common::scene(&text);
+    let mut scene = common::case("falling_blob");
     scene.set("numerics.particle_spacing", "0.01").unwrap();
     scene.set("numerics.threads", &threads.to_string()).unwrap();
     let mut sim = scene.build();

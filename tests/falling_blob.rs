@@ -9,12 +9,7 @@ use mpldd::observables::Observables;
 
 #[test]
 fn falling_blob_keeps_its_area() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/falling_blob.toml"
-    ))
-    .unwrap();
-    let mut scene = common::scene(&text);
+    let mut scene = common::case("falling_blob");
     scene.set("numerics.particle_spacing", "0.025").unwrap();
     let mut sim = scene.build();
     let start = Observables::measure(&sim);

@@ -1,8 +1,9 @@
 //! Hysing case 1 (cases.md, case 2) at coarse resolution, δr = 0.04 (R = 6 δr):
 //! the rise of the bubble against the benchmark.
 
+mod common;
+
 use mpldd::observables::Observables;
-use mpldd::scene::Scene;
 use std::path::{Path, PathBuf};
 
 /// MooNMD's y_c(3) and v_max for case 1 (cases.md's table).
@@ -41,7 +42,7 @@ fn interpolate(series: &[[f64; 5]], column: usize, t: f64) -> f64 {
 
 #[test]
 fn hysing_case_1_rises_like_the_benchmark() {
-    let mut scene = Scene::from_file(Path::new("cases/rising_bubble.toml")).unwrap();
+    let mut scene = common::case("rising_bubble");
     scene.set("numerics.particle_spacing", "0.04").unwrap();
     let mut sim = scene.try_build().unwrap();
     let mut samples = Vec::new();

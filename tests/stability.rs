@@ -68,12 +68,7 @@ max_time_step = 0.01
 /// error that names the cause, and the same run is fine again without them.
 #[test]
 fn energy_from_nowhere_is_refused() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/static_droplet.toml"
-    ))
-    .unwrap();
-    let mut scene = common::scene(&text);
+    let mut scene = common::case("static_droplet");
     scene.set("numerics.particle_spacing", "0.04").unwrap();
     let mut sim = scene.build();
     sim.advance_to(0.5, |_| true)

@@ -3,14 +3,14 @@
 //! within 1 % and spurious currents below 10⁻³ of the capillary speed,
 //! not growing (cases.md, case 5; method.md, "Surface tension").
 
+mod common;
+
 use mpldd::observables::Observables;
-use mpldd::scene::Scene;
-use std::path::Path;
 
 /// The droplet at `density_ratio`, with fluid 2's viscosity scaled alike (equal
 /// kinematic viscosities, so the droplet's Laplace number σρR/μ² is the same).
 fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
-    let mut scene = Scene::from_file(Path::new("cases/static_droplet.toml")).unwrap();
+    let mut scene = common::case("static_droplet");
     scene
         .set("fluid2.density", &density_ratio.to_string())
         .unwrap();

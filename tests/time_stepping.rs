@@ -4,12 +4,7 @@
 mod common;
 
 fn scene() -> mpldd::scene::Scene {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/falling_blob.toml"
-    ))
-    .unwrap();
-    let mut scene = common::scene(&text);
+    let mut scene = common::case("falling_blob");
     scene.set("numerics.particle_spacing", "0.05").unwrap();
     scene
 }

@@ -8,6 +8,24 @@ use crate::points::{PointCloud, DISPERSED};
 use crate::simulation::Simulation;
 use crate::variables::Variable;
 
+/// Kernel radius of the phase contours, in δr (observables::contour: about
+/// 0.5 % on a droplet's perimeter and area at 20 δr radius).
+pub const CONTOUR_RADIUS: Real = 4.0;
+
+/// The contour of fluid 2 (its area, interface length, wetted box sides).
+pub fn dispersed_contour(simulation: &Simulation) -> contour::Contour {
+    let cloud = &simulation.cloud;
+    let spacing = simulation.numerics.particle_spacing;
+    let inside: Vec<bool> = cloud.phase.iter().map(|&p| p == DISPERSED).collect();
+    contour::phase_contour(
+        &cloud.position,
+        &inside,
+        &simulation.domain,
+        spacing,
+        CONTOUR_RADIUS * spacing,
+    )
+}
+
 /// The measured state of a run at one instant.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Observables {
@@ -53,22 +71,14 @@ impl Observables {
         let spacing = simulation.numerics.particle_spacing;
         let volume = spacing.powi(DIM as i32);
         let mut o = point_statistics(cloud, volume, spacing);
-        let inside: Vec<bool> = cloud.phase.iter().map(|&p| p == DISPERSED).collect();
-        let radius = 4.0 * spacing;
-        let c2 = contour::phase_contour(
-            &cloud.position,
-            &inside,
-            &simulation.domain,
-            spacing,
-            radius,
-        );
-        let outside: Vec<bool> = inside.iter().map(|&b| !b).collect();
+        let c2 = dispersed_contour(simulation);
+        let outside: Vec<bool> = cloud.phase.iter().map(|&p| p != DISPERSED).collect();
         let c1 = contour::phase_contour(
             &cloud.position,
             &outside,
             &simulation.domain,
             spacing,
-            radius,
+            CONTOUR_RADIUS * spacing,
         );
         o.area = c2.area;
         o.continuous_area = c1.area;
