@@ -143,12 +143,15 @@ impl InterfaceTension {
     }
 }
 
-/// κ at interface point i from a weighted least-squares parabola
-/// y = a + b s + c s² through the interface reference points of the interface
-/// points within 2 r_s (neighbours and their neighbours), in the frame of i's
-/// normal (s along the interface, y into fluid 2): κ = 2c/(1 + b²)^{3/2}. The
-/// circle's quartic term y ≈ c s² + c³ s⁴ is taken out in a second pass, so a
-/// circle's curvature is recovered without the bias of a short parabola.
+/// κ at interface point i from a weighted algebraic circle fit (Pratt 1987)
+/// through the interface reference points of the interface points within
+/// 2 r_s (neighbours and their neighbours) on i's side of a thin film (normals
+/// within 90° of i's): A|q|² + B·q + D = 0 with |B|² − 4AD = 1, so κ = 2|A|,
+/// positive where the circle's centre lies in fluid 2. Exact for a circle,
+/// zero for a line, and independent of the frame: a sharp tip, where the
+/// normal fitted through the points can be off by 90°, still gets its
+/// curvature (a parabola in that frame gave κ of the wrong sign there, and
+/// the oscillating square droplet shed points from its tips).
 /// None where the points do not determine it.
 fn fit_curvature(
     geometry: &InterfaceGeometry,
@@ -163,10 +166,9 @@ fn fit_curvature(
         return None;
     }
     let normal = geometry.normal[i];
-    let tangent = Vector::from([-normal[1], normal[0]]);
     let reach = 2.0 * radius;
     let usable =
-        |j: usize| j < n && geometry.is_interface_point[j] && geometry.normal[j].dot(&normal) > 0.5;
+        |j: usize| j < n && geometry.is_interface_point[j] && geometry.normal[j].dot(&normal) > 0.0;
     // Reference points relative to x_i: i's own, its interface neighbours',
     // and theirs (two hops cover 2 r_s), each once.
     let mut points: Vec<(u32, Vector)> = vec![(i as u32, geometry.plane_offset[i])];
@@ -191,30 +193,71 @@ fn fit_curvature(
     }
     points.sort_unstable_by_key(|p| p.0);
     points.dedup_by_key(|p| p.0);
-    let samples: Vec<(Real, Real, Real)> = points
+    // Relative to i's own reference point, in units of the reach.
+    let origin = geometry.plane_offset[i];
+    let samples: Vec<(Vector, Real)> = points
         .iter()
         .filter_map(|&(_, q)| {
             let w = kernel::weight(q.norm(), reach);
-            // In units of the reach, so the system is well conditioned.
-            (w > 0.0).then(|| (q.dot(&tangent) / reach, q.dot(&normal) / reach, w))
+            (w > 0.0).then(|| ((q - origin) / reach, w))
         })
         .collect();
     if samples.len() < 6 {
         return None;
     }
-    let fit = |quartic: Real| -> Option<(Real, Real)> {
-        let mut m = nalgebra::Matrix3::<Real>::zeros();
-        let mut r = nalgebra::Vector3::<Real>::zeros();
-        for &(s, y, w) in &samples {
-            let phi = nalgebra::Vector3::new(1.0, s, s * s);
-            m += w * phi * phi.transpose();
-            r += w * (y - quartic * s.powi(4)) * phi;
-        }
-        let c = m.cholesky()?.solve(&r);
-        Some((c[1], c[2]))
-    };
-    let (_, c0) = fit(0.0)?;
-    let (b, c) = fit(c0 * c0 * c0)?;
-    let kappa = 2.0 * (c / reach) / (1.0 + b * b).powf(1.5);
+    let (a, centre) = pratt_circle(&samples)?;
+    if a == 0.0 {
+        return Some(0.0);
+    }
+    let side = (centre).dot(&normal).signum();
+    let kappa = side * 2.0 * a.abs() / reach;
     kappa.is_finite().then_some(kappa)
+}
+
+/// Weighted Pratt fit of A|q|² + B·q + D = 0 to `samples` (point, weight),
+/// normalised by |B|² − 4AD = 1: returns A (the curvature is 2|A|) and the
+/// circle's centre −B/(2A) (meaningless when A = 0). The generalised
+/// eigenproblem M v = η N v, smallest η ≥ 0, is solved as the symmetric
+/// problem L⁻¹ N L⁻ᵀ w = w/η with M = L Lᵀ.
+fn pratt_circle(samples: &[(Vector, Real)]) -> Option<(Real, Vector)> {
+    let mut m = nalgebra::Matrix4::<Real>::zeros();
+    for &(q, w) in samples {
+        let phi = nalgebra::Vector4::new(q.norm_squared(), q[0], q[1], 1.0);
+        m += w * phi * phi.transpose();
+    }
+    // Points exactly on a circle make M singular: lift it by a trace fraction.
+    let lift = 1e-12 * m.trace();
+    for k in 0..4 {
+        m[(k, k)] += lift;
+    }
+    let l = m.cholesky()?.l();
+    let l_inv = l.try_inverse()?;
+    let mut constraint = nalgebra::Matrix4::<Real>::zeros();
+    constraint[(0, 3)] = -2.0;
+    constraint[(3, 0)] = -2.0;
+    constraint[(1, 1)] = 1.0;
+    constraint[(2, 2)] = 1.0;
+    let symmetric = l_inv * constraint * l_inv.transpose();
+    let eigen = nalgebra::SymmetricEigen::new(0.5 * (symmetric + symmetric.transpose()));
+    let (k, &largest) = eigen
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    if largest <= 0.0 {
+        return None;
+    }
+    let v = l_inv.transpose() * eigen.eigenvectors.column(k);
+    let norm = v[1] * v[1] + v[2] * v[2] - 4.0 * v[0] * v[3];
+    if norm <= 0.0 {
+        return None;
+    }
+    let v = v / norm.sqrt();
+    let a = v[0];
+    let centre = if a != 0.0 {
+        Vector::from([-v[1] / (2.0 * a), -v[2] / (2.0 * a)])
+    } else {
+        Vector::zeros()
+    };
+    Some((a, centre))
 }
