@@ -23,6 +23,15 @@ use crate::points::{PointCloud, DISPERSED};
 use crate::walls::BoundaryPoint;
 use rayon::prelude::*;
 
+/// The least distance, in δr, from a point of the denser fluid to the
+/// interface along any of its pairs across it: a point stands for the volume
+/// around it, half a spacing each way. Nearer, the sharp pair coefficient
+/// 1/(θρ_i + (1 − θ)ρ_j) tends to the lighter fluid's 1/ρ_j and a dense point
+/// is thrown by pressure differences of the light side (the oscillating square
+/// droplet shed points from its tips). Half a spacing keeps the hydrostatic
+/// balance of an interface midway between rows exact.
+pub const DENSER_SIDE_MIN: Real = 0.5;
+
 /// Crossing fractions θ_ij, stored only for the rows (points) that have
 /// neighbours of the other fluid; 1 everywhere else.
 #[derive(Clone, Debug, Default)]
@@ -66,6 +75,17 @@ pub struct InterfaceGeometry {
     pub is_interface_point: Vec<bool>,
     /// Number of interface points.
     pub interface_points: usize,
+}
+
+/// ρ of point or boundary point `j`.
+#[inline]
+pub fn density_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
+    let n = cloud.len();
+    if j < n {
+        cloud.density[j]
+    } else {
+        cloud.density[boundary[j - n].source as usize]
+    }
 }
 
 /// Phase of point or boundary point `j`.
@@ -246,7 +266,18 @@ impl InterfaceGeometry {
                                 let phi_i = -reference.dot(&n);
                                 let phi_j = (operators.separation[start + k] - reference).dot(&n);
                                 if phi_i * phi_j < 0.0 {
-                                    (phi_i / (phi_i - phi_j)).clamp(0.0, 1.0)
+                                    let theta = (phi_i / (phi_i - phi_j)).clamp(0.0, 1.0);
+                                    let length = operators.separation[start + k].norm();
+                                    let floor = (DENSER_SIDE_MIN * spacing / length).min(0.5);
+                                    let rho_i = cloud.density[i];
+                                    let rho_j = density_of(cloud, boundary, j as usize);
+                                    if rho_i > rho_j {
+                                        theta.max(floor)
+                                    } else if rho_i < rho_j {
+                                        theta.min(1.0 - floor)
+                                    } else {
+                                        theta
+                                    }
                                 } else {
                                     0.5
                                 }

@@ -18,11 +18,11 @@
 //! flat interface is in discrete balance to round-off.
 
 use crate::boundary::fill_pressure_offsets;
-use crate::interface::PairFractions;
+use crate::interface::{density_of, phase_of, PairFractions};
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
-use crate::math::{Real, Vector};
+use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::Neighbours;
-use crate::operators::Operators;
+use crate::operators::{renormalisation_tensor, Operators};
 use crate::points::{PointCloud, DISPERSED};
 use crate::settings::{
     InterfaceMean, Numerics, PressureGuess, SurfaceTension, SurfaceTensionModel,
@@ -45,17 +45,6 @@ pub struct PressureSolver {
     /// q_b of each boundary point this step (p_b = p_s + q_b), Pa.
     boundary_offset: Vec<Real>,
     solver: BiCgStab,
-}
-
-/// ρ of point or boundary point `j`.
-#[inline]
-fn density_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
-    let n = cloud.len();
-    if j < n {
-        cloud.density[j]
-    } else {
-        cloud.density[boundary[j - n].source as usize]
-    }
 }
 
 /// The pair coefficient φ_ij for 1/ρ.
@@ -249,16 +238,27 @@ impl PressureSolver {
         dt: Real,
         mean: InterfaceMean,
         fraction: &PairFractions,
+        normal: &[Vector],
         surface: Option<SurfaceTerms>,
         velocity: &mut [Vector],
     ) {
         let offsets = &self.boundary_offset;
         let jump = surface.and_then(|s| s.jump_in_equation());
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
+            let denser = (fraction.has_pairs_across(i) && normal[i].norm_squared() > 0.0)
+                .then(|| {
+                    denser_side_acceleration(
+                        operators, neighbours, cloud, boundary, offsets, fraction, jump, normal[i],
+                        i,
+                    )
+                })
+                .flatten();
             *u -= dt
-                * pressure_acceleration(
-                    operators, neighbours, cloud, boundary, offsets, mean, fraction, jump, i,
-                );
+                * denser.unwrap_or_else(|| {
+                    pressure_acceleration(
+                        operators, neighbours, cloud, boundary, offsets, mean, fraction, jump, i,
+                    )
+                });
         });
     }
 }
@@ -294,6 +294,65 @@ pub fn pressure_acceleration(
                 * inverse_density_mean(mean, rho_i, cloud.density[s], fraction.get(i, pair - start))
         }
     })
+}
+
+/// ∇p/ρ at a point of the denser fluid next to the interface: the weighted
+/// least-squares gradient in which a pair across the interface has its normal
+/// part stretched by the density along it, e_ij = x_ij + (ρ̄_ij/ρ_i − 1)(x_ij·n̂)n̂
+/// with ρ̄_ij = θρ_i + (1 − θ)ρ_j: the normal acceleration is continuous across the
+/// interface (the sharp pair coefficient's rule), the tangential pressure
+/// gradient is (a pair's tangential pressure difference is not the lighter
+/// fluid's acceleration). Exact for the hydrostatic pressure of a flat interface.
+#[allow(clippy::too_many_arguments)]
+fn denser_side_acceleration(
+    operators: &Operators,
+    neighbours: &Neighbours,
+    cloud: &PointCloud,
+    boundary: &[BoundaryPoint],
+    boundary_offset: &[Real],
+    fraction: &PairFractions,
+    jump: Option<&InterfaceTension>,
+    normal: Vector,
+    i: usize,
+) -> Option<Vector> {
+    let n = cloud.len();
+    let rho_i = cloud.density[i];
+    let phase = cloud.phase[i];
+    let p_i = cloud.pressure[i];
+    let start = neighbours.offsets[i] as usize;
+    let mut moment = Matrix::zeros();
+    let mut sum = Vector::zeros();
+    let mut denser = false;
+    for (k, &j) in neighbours.of(i).iter().enumerate() {
+        let j = j as usize;
+        let w = operators.weight[start + k];
+        let x = operators.separation[start + k];
+        let (p_j, rho_j) = if j < n {
+            (cloud.pressure[j], cloud.density[j])
+        } else {
+            let s = boundary[j - n].source as usize;
+            (cloud.pressure[s] + boundary_offset[j - n], cloud.density[s])
+        };
+        let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
+        let e = if phase_of(cloud, boundary, j) != phase {
+            if rho_j >= rho_i {
+                return None;
+            }
+            denser = true;
+            let theta = fraction.get(i, k);
+            let rho_pair = theta * rho_i + (1.0 - theta) * rho_j;
+            x + (rho_pair / rho_i - 1.0) * x.dot(&normal) * normal
+        } else {
+            x
+        };
+        moment += w * e * e.transpose();
+        sum += w * (p_j - p_i - surface) * e;
+    }
+    if !denser {
+        return None;
+    }
+    let (inverse, regularised) = renormalisation_tensor(&moment);
+    (!regularised).then(|| inverse * sum / rho_i)
 }
 
 /// What surface tension brings to the pressure solve.

@@ -657,6 +657,7 @@ impl Simulation {
             dt,
             self.numerics.pressure_mean,
             &w.interface.fraction,
+            &w.interface.normal,
             surface,
             &mut w.predicted,
         );
