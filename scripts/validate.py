@@ -210,42 +210,83 @@ def static_droplet(spacings, ratio):
     return rows
 
 
-def square_droplet(spacings):
+def square_scene_fmu(box):
+    """An FMU of the square droplet in a box of side `box` (m), the droplet
+    centred: cases/square_droplet.toml with its domain, walls and regions moved."""
+    text = (ROOT / "cases" / "square_droplet.toml").read_text()
+    c, h = box / 2, 0.075 / 2
+    text = text.replace("max = [0.2, 0.2]", f"max = [{box}, {box}]")
+    text = text.replace("[[0.0, 0.0], [0.2, 0.0], [0.2, 0.2], [0.0, 0.2]]",
+                        f"[[0.0, 0.0], [{box}, 0.0], [{box}, {box}], [0.0, {box}]]")
+    text = text.replace("min = [0.0625, 0.0625], max = [0.1375, 0.1375]",
+                        f"min = [{c - h}, {c - h}], max = [{c + h}, {c + h}]")
+    directory = Path(tempfile.mkdtemp(prefix="mpldd-square-"))
+    scene = directory / f"square_droplet_box{box:g}.toml"
+    scene.write_text(text)
+    fmu = directory / f"square_droplet_box{box:g}.fmu"
+    import subprocess
+    subprocess.run([str(ROOT / "target" / "release" / "mpldd"), "pack", str(scene), "-o", str(fmu)], check=True)
+    return fmu
+
+
+def lamb_cycle(result):
+    """The first cycle of the width along x: mode 4 turns the square into a
+    diamond (widest) at T4/2 and back (narrowest) at T4. Returns (t of the
+    first maximum, t of the first minimum after it)."""
+    t, width = result["time"], result["fluid2.width"]
+    first = (t > 0.3) & (t < 1.0)
+    t_max = t[first][np.argmax(width[first])]
+    after = (t > t_max) & (t < t_max + 1.0)
+    t_min = t[after][np.argmin(width[after])]
+    return t_max, t_min
+
+
+def square_droplet(spacings, boxes=(0.3,)):
+    """The first Lamb cycle at each resolution (box 0.2 m), then at the middle
+    resolution in larger boxes (cases.md: the period must not depend on it)."""
     rows, runs = [], []
-    for dr in spacings:
-        result, wall, why = run_to_end("square_droplet", 1.4, 0.005, {"numerics.particle_spacing": dr})
+    plans = [(dr, 0.2) for dr in spacings] + [(spacings[len(spacings) // 2], b) for b in boxes]
+    for dr, box in plans:
+        values = {"numerics.particle_spacing": dr}
+        fmu = None if box == 0.2 else square_scene_fmu(box)
+        if fmu is None:
+            result, wall, why = run_to_end("square_droplet", 2.6, 0.005, values)
+        else:
+            LOG.clear()
+            started = time.perf_counter()
+            try:
+                result = simulate_fmu(str(fmu), stop_time=2.6, output_interval=0.005, start_values=values,
+                                      logger=_logger)
+                why = None
+            except Exception as error:  # a run that stops is a result too
+                result, why = None, str(error)
+            wall = time.perf_counter() - started
+            shutil.rmtree(fmu.parent, ignore_errors=True)
+        label = f"| {dr:g} | {box:g} |"
         if result is None:
-            rows.append(f"| {dr:g} | – | – | {wall:.1f} | – | – | – | stopped: {why} |")
+            rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | stopped: {why} |")
             continue
-        reached = stopped_early(result, 1.4)
+        reached = stopped_early(result, 2.6)
         if reached is not None or isinstance(why, str):
-            t, width = result["time"], result["fluid2.width"]
-            peak = t[np.argmax(width)]
             reason = why.split("completed: ", 1)[-1].split(";")[0] if isinstance(why, str) else "stopped"
-            rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
-                        f"{wall:.1f} | – | (widest at t = {peak:.3f} s) | – | stopped at t = {t[-1]:.3f} s: "
-                        f"{reason} |")
-            runs.append((dr, result))
+            rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+                        f"{wall:.1f} | – | – | – | – | stopped at t = {result['time'][-1]:.3f} s: {reason} |")
             continue
-        t, width, area = result["time"], result["fluid2.width"], result["fluid2.area"]
-        # Mode 4 swaps square and diamond every half period: the first maximum of
-        # the width along x (the diamond) is at T4/2.
-        window = (t > 0.3) & (t < 1.0)
-        t_max = t[window][np.argmax(width[window])]
-        period = 2 * t_max
-        area_change = 100 * (area.max() - area.min()) / area[0]
-        rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | {wall:.1f} | "
-                    f"{rate(result, wall):.2e} | {period:.4f} ({100 * (period - T4) / T4:+.2f} %) | "
-                    f"{area_change:.2f} % | |")
-        runs.append((dr, result))
+        t_max, t_min = lamb_cycle(result)
+        area = result["fluid2.area"]
+        area_change = 100 * np.abs(area / area[0] - 1).max()
+        rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+                    f"{wall:.1f} | {rate(result, wall):.2e} | {2 * t_max:.3f} ({100 * (2 * t_max - T4) / T4:+.1f} %) | "
+                    f"{t_min:.3f} ({100 * (t_min - T4) / T4:+.1f} %) | {area_change:.2f} % | |")
+        runs.append((dr, box, result))
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    for dr, result in runs:
-        ax.plot(result["time"], result["fluid2.width"], label=f"δr = {dr:g}")
-    for k in (0.5, 1.0):
+    for dr, box, result in runs:
+        ax.plot(result["time"], result["fluid2.width"], label=f"δr = {dr:g}, box {box:g} m")
+    for k in (0.5, 1.0, 1.5, 2.0):
         ax.axvline(k * T4, color="k", ls="--", lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("width along x [m]")
-    ax.set_title("Square droplet: width; dashed T4/2 and T4 (Lamb, 1.2988 s)")
+    ax.set_title("Square droplet: width; dashed multiples of T4/2 (Lamb, T4 = 1.2988 s)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -299,8 +340,8 @@ def hard_cases():
     def square(result):
         return f"width {result['fluid2.width'].min():.4f}–{result['fluid2.width'].max():.4f} m"
 
-    row("square droplet, ten Lamb periods (13 s), δr = 0.005", "square_droplet", 13.0, 0.05,
-        {"numerics.particle_spacing": 0.005}, square)
+    row("square droplet, ten Lamb periods (13 s), δr = 0.0025", "square_droplet", 13.0, 0.05,
+        {"numerics.particle_spacing": 0.0025}, square)
     return rows
 
 
@@ -340,7 +381,7 @@ def main():
     PLOTS.mkdir(parents=True, exist_ok=True)
     if "--only-square" in sys.argv:
         # A look at the square droplet alone (prints its table; writes its plot).
-        print("\n".join(square_droplet([0.005, 0.00375, 0.0025])))
+        print("\n".join(square_droplet([0.00375, 0.0025, 0.00175])))
         return
     started = time.perf_counter()
     h1_spacings = [0.04, 0.02] if QUICK else [0.04, 0.0286, 0.02]
@@ -348,7 +389,7 @@ def main():
     h2_rows, _ = hysing(2, [0.04] if QUICK else [0.04, 0.02])
     s1 = static_droplet([0.04, 0.02] if QUICK else [0.04, 0.02, 0.01], 1.0)
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
-    sq = square_droplet([0.00375] if QUICK else [0.00375, 0.0025])
+    sq = square_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175], () if QUICK else (0.3,))
     g = guesses()
     hard = [] if QUICK else hard_cases()
     cost_plot(h1_runs)
@@ -403,12 +444,15 @@ max|u|/√(σ/(ρ₁R)), the largest over t ∈ [0.5, 0.75] → over [0.75, 1].
 
 ## Square droplet (target: period within 2 % of T₄ = 1.2988 s, amplitude decaying, area within 1 %)
 
-Period estimated as twice the time of the first maximum of the width along x
-(the diamond, half a period after the square). The width is the extent of
-fluid 2's points, so a point flung out of the droplet inflates it.
+The first Lamb cycle from the width along x: the square turns diamond
+(widest) at T₄/2 and square again (narrowest) at T₄; both estimates of T₄
+are given. The width is the extent of fluid 2's points, so a point flung out
+of the droplet would inflate it. The runs go to t = 2.6 s (two periods); the
+last row is the middle resolution in a 0.3 m box (the droplet centred), to
+show the period does not depend on the box.
 
-| δr | points | steps | wall [s] | point-steps/s | period | area range | note |
-|---|---|---|---|---|---|---|---|
+| δr | box [m] | points | steps | wall [s] | point-steps/s | 2 × first maximum | first minimum | area change | note |
+|---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(sq)}
 
 ![square droplet width](validation/square_droplet_width.png)
