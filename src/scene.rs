@@ -267,6 +267,8 @@ pub struct NumericsSpec {
     pub neighbour_search: Option<crate::neighbours::NeighbourAlgorithm>,
     /// "conforming" (rings along circle boundaries) or "lattice".
     pub seeding: Option<crate::settings::Seeding>,
+    /// "laplacian" or "full".
+    pub viscous_stress: Option<crate::settings::ViscousStress>,
 }
 
 /// The default experiment.
@@ -428,6 +430,7 @@ impl Scene {
             threads: s.threads.unwrap_or(d.threads),
             neighbour_search: s.neighbour_search.unwrap_or(d.neighbour_search),
             seeding: s.seeding.unwrap_or(d.seeding),
+            viscous_stress: s.viscous_stress.unwrap_or(d.viscous_stress),
         }
     }
 

@@ -82,6 +82,18 @@ pub struct Numerics {
     pub neighbour_search: NeighbourAlgorithm,
     /// How the initial points are placed.
     pub seeding: Seeding,
+    /// Which viscous stress the prediction uses.
+    pub viscous_stress: ViscousStress,
+}
+
+/// The viscous term of the momentum equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscousStress {
+    /// ∇·(μ∇u), Eq. 2 as printed.
+    Laplacian,
+    /// ∇·(μ(∇u + ∇uᵀ)): adds (∇u)ᵀ∇μ where the viscosity jumps (docs/method.md).
+    Full,
 }
 
 /// How a scene's initial points are placed.
@@ -113,6 +125,7 @@ impl Default for Numerics {
             threads: 0,
             neighbour_search: NeighbourAlgorithm::CellList,
             seeding: Seeding::Conforming,
+            viscous_stress: ViscousStress::Laplacian,
         }
     }
 }

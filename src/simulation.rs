@@ -9,7 +9,7 @@ use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::pressure::PressureSolver;
-use crate::settings::{Numerics, Physics, SurfaceTensionModel, ViscosityScheme};
+use crate::settings::{Numerics, Physics, SurfaceTensionModel, ViscosityScheme, ViscousStress};
 use crate::shifting;
 use crate::time_step::{self, TimeStepLimits};
 use crate::viscosity::{self, ImplicitViscosity};
@@ -599,6 +599,22 @@ impl Simulation {
                     });
                 }
             }
+        }
+        // The viscous stress's (∇u)ᵀ∇μ part, where the viscosity jumps.
+        if self.numerics.viscous_stress == ViscousStress::Full
+            && self.physics.fluids[0].viscosity != self.physics.fluids[1].viscosity
+        {
+            viscosity::add_transposed_stress(
+                &w.operators,
+                &w.neighbours,
+                &self.cloud,
+                &w.boundary,
+                &w.all_velocity,
+                &w.interface.fraction,
+                dt,
+                spacing,
+                &mut w.predicted,
+            );
         }
         // The continuum surface force, after the viscous step of either scheme.
         if let Some(csf) = csf {

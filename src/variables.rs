@@ -247,6 +247,7 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::NumericsLaplacian => keyword(&numerics.laplacian),
         V::NumericsThreads => Value::Integer(numerics.threads as i64),
         V::NumericsSeeding => keyword(&numerics.seeding),
+        V::NumericsViscousStress => keyword(&numerics.viscous_stress),
         V::OutputVtkDir => Value::String(scene.output.vtk_dir.clone()),
         V::OutputVtkInterval => Value::Real(scene.output.vtk_interval),
         output_variables!() => return None,
@@ -336,6 +337,9 @@ pub fn set_scene_value(
         V::NumericsLaplacian => scene.numerics.laplacian = Some(from_keyword(info.name, &text()?)?),
         V::NumericsThreads => scene.numerics.threads = Some(count()?),
         V::NumericsSeeding => scene.numerics.seeding = Some(from_keyword(info.name, &text()?)?),
+        V::NumericsViscousStress => {
+            scene.numerics.viscous_stress = Some(from_keyword(info.name, &text()?)?)
+        }
         V::OutputVtkDir => scene.output.vtk_dir = text()?,
         V::OutputVtkInterval => scene.output.vtk_interval = real()?,
         V::ContactAngleStatic | output_variables!() => {
@@ -428,6 +432,7 @@ mod keyword_tests {
             (Variable::NumericsViscosity, &["explicit", "implicit"]),
             (Variable::NumericsLaplacian, &["corrected", "ldd"]),
             (Variable::NumericsSeeding, &["lattice", "conforming"]),
+            (Variable::NumericsViscousStress, &["full", "laplacian"]),
         ] {
             for keyword in keywords {
                 set_scene_value(&mut scene, variable, Value::String(format!(" {keyword} ")))

@@ -1,4 +1,6 @@
-//! The viscous term (1/ρ)∇·(μ∇u) of the prediction, with Eq. 6 for ∇·(μ∇u).
+//! The viscous term of the prediction: (1/ρ)∇·(μ∇u) by Eq. 6 (Eq. 2 as
+//! printed), and with `numerics.viscous_stress = "full"` the rest of the
+//! stress ∇·(μ(∇u + ∇uᵀ)), (∇u)ᵀ∇μ, where the viscosity jumps.
 
 use crate::boundary::velocity_map;
 use crate::interface::PairFractions;
@@ -48,6 +50,51 @@ pub fn explicit_acceleration(
                 )
         });
         *acc = lap / cloud.density[i];
+    });
+}
+
+/// The largest explicit stiffness Δt |∇μ|/(ρ δr) of the transposed stress at
+/// a point; beyond it the term is scaled down to it. In Hysing case 2 the
+/// bubble's points (ρ = 1 next to μ = 10) reach 150 and the run blew up in
+/// four steps unscaled; case 1 stays below 1.1 and is not touched.
+pub const STIFFNESS_LIMIT: Real = 1.0;
+
+/// The rest of the viscous stress where μ varies: ∇·(μ(∇u + ∇uᵀ)) =
+/// ∇·(μ∇u) + (∇u)ᵀ∇μ for ∇·u = 0. Adds Δt (∇u)ᵀ∇μ/ρ_i, with both gradients
+/// by Eq. 5, to `out` at the points with a neighbour of another viscosity (∇μ
+/// is zero elsewhere), scaled down where it would be stiffer than
+/// [`STIFFNESS_LIMIT`]. `velocity` holds fluid then boundary point velocities.
+#[allow(clippy::too_many_arguments)]
+pub fn add_transposed_stress(
+    operators: &Operators,
+    neighbours: &Neighbours,
+    cloud: &PointCloud,
+    boundary: &[BoundaryPoint],
+    velocity: &[Vector],
+    fraction: &PairFractions,
+    dt: Real,
+    spacing: Real,
+    out: &mut [Vector],
+) {
+    out.par_iter_mut().enumerate().for_each(|(i, u)| {
+        if !fraction.has_pairs_across(i) {
+            return;
+        }
+        let mu_i = cloud.viscosity[i];
+        if neighbours
+            .of(i)
+            .iter()
+            .all(|&j| viscosity_of(cloud, boundary, j as usize) == mu_i)
+        {
+            return;
+        }
+        let ui = velocity[i];
+        let grad_u = operators.vector_gradient_at(neighbours, i, |j| velocity[j] - ui);
+        let grad_mu =
+            operators.gradient_at(neighbours, i, |j| viscosity_of(cloud, boundary, j) - mu_i);
+        let stiffness = dt * grad_mu.norm() / (cloud.density[i] * spacing);
+        let scale = (STIFFNESS_LIMIT / stiffness).min(1.0);
+        *u += scale * dt * grad_u.transpose() * grad_mu / cloud.density[i];
     });
 }
 
