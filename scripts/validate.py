@@ -320,10 +320,11 @@ def hard_cases():
         error = 100 * (result["fluid2.pressure_jump"][late].mean() * 0.25 - 1)
         return f"Δp {error:+.2f} %, max|u| {first:.2e} → {second:.2e} m/s (first → second half)"
 
-    # 10⁴ steps at δr = 0.04 (Δt = 3.2 ms from the capillary limit): t = 32 s.
-    row("static droplet, ratio 1000, μ₂ = 100 (equal ν), 10⁴ steps", "static_droplet", 32.0, 0.5,
+    # 10⁴ steps at δr = 0.04 (Δt = 62.5 ms: the capillary limit, 71 ms, landing
+    # on the 0.5 s communication points): t = 625 s.
+    row("static droplet, ratio 1000, μ₂ = 100 (equal ν), 10⁴ steps", "static_droplet", 625.0, 0.5,
         {"numerics.particle_spacing": 0.04, "fluid2.density": 1000.0, "fluid2.viscosity": 100.0}, droplet)
-    row("static droplet, ratio 1000, μ₂ = 0.1 (La 25 000), 10⁴ steps", "static_droplet", 32.0, 0.5,
+    row("static droplet, ratio 1000, μ₂ = 0.1 (La 25 000), 10⁴ steps", "static_droplet", 625.0, 0.5,
         {"numerics.particle_spacing": 0.04, "fluid2.density": 1000.0}, droplet)
     row("static droplet, ratio 1000, μ₂ = 0.1, δr = 0.02 to t = 8", "static_droplet", 8.0, 0.5,
         {"numerics.particle_spacing": 0.02, "fluid2.density": 1000.0}, droplet)
@@ -402,9 +403,11 @@ FMU with `fmpy.simulate_fmu` on this 2-core machine; wall times include the
 FMU's output measurement at every communication point (0.01 s of simulated
 time, 0.005 s for the square droplet). Total {total:.0f} s. References and
 targets: `../shared/design/cases.md`. Model: the Young–Laplace jump σκ across
-each interface pair in the pressure equation, κ from a parabola fit of the
-interface over 2 r_s; circles seeded with conforming rings; shifting per unit
-time independent of Δt (`docs/method.md`).
+each interface pair in the pressure equation, κ from a circle fit of the
+interface over 2 r_s; at the denser fluid's interface points a gradient with
+the normal part of pairs across stretched by their density; the capillary
+Δt limit with the mean density; circles seeded with conforming rings; the
+rising bubble with the full viscous stress (`docs/method.md`).
 
 ## Hysing rising bubble, case 1 (target: y_c(3) within 0.5 %, v_max and c_min within 1 %, mean errors below 1 %)
 
