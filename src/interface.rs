@@ -77,26 +77,28 @@ pub struct InterfaceGeometry {
     pub interface_points: usize,
 }
 
+/// The fluid point that point or boundary point `j` stands for: itself, or a
+/// boundary point's source (whose fluid, ρ and μ it carries).
+#[inline]
+pub fn own_point(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> usize {
+    let n = cloud.len();
+    if j < n {
+        j
+    } else {
+        boundary[j - n].source as usize
+    }
+}
+
 /// ρ of point or boundary point `j`.
 #[inline]
 pub fn density_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
-    let n = cloud.len();
-    if j < n {
-        cloud.density[j]
-    } else {
-        cloud.density[boundary[j - n].source as usize]
-    }
+    cloud.density[own_point(cloud, boundary, j)]
 }
 
 /// Phase of point or boundary point `j`.
 #[inline]
 pub fn phase_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> u8 {
-    let n = cloud.len();
-    if j < n {
-        cloud.phase[j]
-    } else {
-        cloud.phase[boundary[j - n].source as usize]
-    }
+    cloud.phase[own_point(cloud, boundary, j)]
 }
 
 impl InterfaceGeometry {

@@ -3,7 +3,7 @@
 //! stress ∇·(μ(∇u + ∇uᵀ)), (∇u)ᵀ∇μ, where the viscosity jumps.
 
 use crate::boundary::velocity_map;
-use crate::interface::PairFractions;
+use crate::interface::{own_point, PairFractions};
 use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::math::{Matrix, Real, Vector, DIM};
 use crate::neighbours::Neighbours;
@@ -16,12 +16,7 @@ use rayon::prelude::*;
 /// μ of point or boundary point `j` (a boundary point takes its source's).
 #[inline]
 fn viscosity_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Real {
-    let n = cloud.len();
-    if j < n {
-        cloud.viscosity[j]
-    } else {
-        cloud.viscosity[boundary[j - n].source as usize]
-    }
+    cloud.viscosity[own_point(cloud, boundary, j)]
 }
 
 /// Explicit viscous acceleration (1/ρ_i)⟨∇·(μ∇u)⟩_i, m/s², into `out`.
