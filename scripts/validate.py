@@ -9,6 +9,7 @@ Every number in the page is measured by this run on this machine.
 import math
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -224,7 +225,6 @@ def square_scene_fmu(box):
     scene = directory / f"square_droplet_box{box:g}.toml"
     scene.write_text(text)
     fmu = directory / f"square_droplet_box{box:g}.fmu"
-    import subprocess
     subprocess.run([str(ROOT / "target" / "release" / "mpldd"), "pack", str(scene), "-o", str(fmu)], check=True)
     return fmu
 

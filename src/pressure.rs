@@ -13,9 +13,11 @@
 //! level of p free: a weak pull of every row towards the previous pressure fixes it.
 //!
 //! The correction uses the same pair coefficient:
-//! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i). With the sharp pair
-//! coefficient of [`crate::interface`], a fluid at rest under gravity with a
-//! flat interface is in discrete balance to round-off.
+//! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i), except at the denser fluid's
+//! points next to the interface, whose gradient takes the pair coefficient's
+//! rule for the normal part only (`denser_side_acceleration`). With the sharp
+//! pair coefficient of [`crate::interface`], a fluid at rest under gravity with
+//! a flat interface is in discrete balance to round-off either way.
 
 use crate::boundary::fill_pressure_offsets;
 use crate::interface::{density_of, phase_of, PairFractions};

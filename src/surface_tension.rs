@@ -4,9 +4,9 @@
 //!
 //! The curvature κ = −∇·n̂ (n̂ into fluid 2, so κ > 0 where fluid 2 is convex,
 //! κ = 1/R for a droplet) is evaluated at each interface point by fitting a
-//! parabola, in the frame of its fitted normal, through the interface
-//! reference points (mean midpoints of its pairs across the interface) of the
-//! interface points within twice the support radius. In the continuum this is
+//! circle through the interface reference points (mean midpoints of its pairs
+//! across the interface) of the interface points within twice the support
+//! radius. In the continuum this is
 //! the divergence of the normal field; on points, differentiating the normals
 //! (or the smoothed colour) was far noisier (docs/method.md has the numbers).
 //! Points near the interface that are not interface points take κ of the
@@ -209,7 +209,7 @@ fn fit_curvature(
     if a == 0.0 {
         return Some(0.0);
     }
-    let side = (centre).dot(&normal).signum();
+    let side = centre.dot(&normal).signum();
     let kappa = side * 2.0 * a.abs() / reach;
     kappa.is_finite().then_some(kappa)
 }
