@@ -55,8 +55,11 @@ fn surface_tension(c: &mut Criterion) {
             scene.regions.truncate(1);
         }
         let mut sim = scene.try_build().expect("build");
+        // Warm up with the benchmark's Δt: with the effect off the natural Δt
+        // of the box at rest is 12× longer, and its first steps then leave a
+        // different pressure field to start the measured solves from.
         for _ in 0..5 {
-            sim.step(f64::INFINITY).expect("warm-up step");
+            sim.step(0.002).expect("warm-up step");
         }
         group.bench_function(label, |b| b.iter(|| sim.step(0.002).expect("step")));
     }
