@@ -107,23 +107,27 @@ def reference_series(name):
 
 
 def hysing(case, spacings):
+    """Each entry of `spacings` is δr, or (δr, label, extra start values) for a
+    variant of the scene's settings; the shape plot is of the last entry."""
     ref = HYSING[case]
     values = {} if case == 1 else {"fluid2.density": 1.0, "fluid2.viscosity": 0.1, "sigma": 1.96}
     series = reference_series(ref["series"])
     rows, runs = [], []
-    for dr in spacings:
+    for entry in spacings:
+        dr, label, extra = entry if isinstance(entry, tuple) else (entry, f"{entry:g}", {})
         vtk = tempfile.mkdtemp(prefix="mpldd-vtk-")
         try:
-            result, wall = run("rising_bubble", 3.0, 0.01, {**values, "numerics.particle_spacing": dr}, vtk)
+            result, wall = run("rising_bubble", 3.0, 0.01,
+                               {**values, **extra, "numerics.particle_spacing": dr}, vtk)
             points, phase = last_points(vtk)
         except Exception as error:  # a run that stops is a result too
-            rows.append(f"| {dr:g} | – | – | – | – | – | – | – | stopped: {error} |")
+            rows.append(f"| {label} | – | – | – | – | – | – | – | stopped: {error} |")
             continue
         finally:
             shutil.rmtree(vtk, ignore_errors=True)
         reached = stopped_early(result, 3.0)
         if reached is not None:
-            rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
+            rows.append(f"| {label} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                         f"{wall:.1f} | – | – | – | – | stopped at t = {reached:.3f} s: fmi2Discard, "
                         "the pressure solve diverged |")
             continue
@@ -144,15 +148,15 @@ def hysing(case, spacings):
         points_n = int(result["solver.points"][-1])
         steps = int(result["solver.steps"][-1])
         circularity = f"{cmin:.4f} ({e_c:+.1f} %)" if "cmin" in ref else f"{cmin:.4f}"
-        rows.append(f"| {dr:g} | {points_n} | {steps} | {wall:.1f} | {rate(result, wall):.2e} | "
+        rows.append(f"| {label} | {points_n} | {steps} | {wall:.1f} | {rate(result, wall):.2e} | "
                     f"{y3:.4f} ({e_y3:+.2f} %) | {vmax:.4f} ({e_v:+.2f} %) | {circularity} | "
                     f"{mean_y:.2f} % / {mean_v:.2f} % |")
-        runs.append((dr, result, points, phase, wall))
+        runs.append((dr, result, points, phase, wall, label))
     # Plots: y_c, v_c, circularity against the series; the shape at t = 3.
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    for dr, result, *_ in runs:
+    for dr, result, *_, label in runs:
         for ax, name in zip(axes, ["fluid2.centroid_y", "fluid2.velocity_y", "fluid2.circularity"]):
-            ax.plot(result["time"], result[name], label=f"δr = {dr:g}", lw=1.2)
+            ax.plot(result["time"], result[name], label=f"δr = {label}", lw=1.2)
     if series is not None:
         for ax, column in zip(axes, [3, 4, 2]):
             ax.plot(series[:, 0], series[:, column], "k--", lw=1, label="MooNMD")
@@ -166,7 +170,7 @@ def hysing(case, spacings):
     fig.savefig(PLOTS / f"hysing_case{case}.png", dpi=100)
     plt.close(fig)
     if runs:
-        dr, _, points, phase, _ = runs[-1]
+        dr, _, points, phase, _, _ = runs[-1]
         fig, ax = plt.subplots(figsize=(4.5, 6))
         ax.scatter(points[phase == 2, 0], points[phase == 2, 1], s=2, c="tab:red", label=f"fluid 2, δr = {dr:g}")
         shape = REFERENCE / f"{ref['series']}s.txt"
@@ -361,7 +365,7 @@ def cost_plot(hysing_runs):
     fig, ax = plt.subplots(figsize=(5, 3.6))
     ref = HYSING[1]
     hysing_runs = [r for r in hysing_runs if stopped_early(r[1], 3.0) is None]
-    walls = [w for *_, w in hysing_runs]
+    walls = [run[4] for run in hysing_runs]
     y_errors = [abs(r["fluid2.centroid_y"][-1] - ref["y3"]) / ref["y3"] * 100 for _, r, *_ in hysing_runs]
     v_errors = [abs(r["fluid2.velocity_y"].max() - ref["vmax"]) / ref["vmax"] * 100 for _, r, *_ in hysing_runs]
     ax.loglog(walls, y_errors, "o-", label="|y_c(3) error|")
@@ -387,7 +391,8 @@ def main():
     started = time.perf_counter()
     h1_spacings = [0.04, 0.02] if QUICK else [0.04, 0.0286, 0.02]
     h1_rows, h1_runs = hysing(1, h1_spacings)
-    h2_rows, _ = hysing(2, [0.04] if QUICK else [0.04, 0.02])
+    h2_rows, _ = hysing(2, [0.04] if QUICK else
+                        [0.04, (0.02, "0.02, laplacian stress", {"numerics.viscous_stress": "laplacian"}), 0.02])
     s1 = static_droplet([0.04, 0.02] if QUICK else [0.04, 0.02, 0.01], 1.0)
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
     sq = square_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175], () if QUICK else (0.3,))
@@ -425,6 +430,10 @@ Reference MooNMD: y_c(3) = 1.0817, v_max = 0.2417, c_min = 0.9013.
 ## Hysing rising bubble, case 2 (density ratio 1000; target: to t = 3 without blow-up, v_max1 within 3 %, y_c(3) within 2 %)
 
 Reference MooNMD: y_c(3) = 1.1376, v_max1 = 0.2502. (c_min: no reference column used.)
+The scene uses the full viscous stress (`numerics.viscous_stress = full`); at
+the bubble's points of this case its explicit transposed part is scaled down
+to stay stable (docs/method.md), so the row with Eq. 2's Laplacian form shows
+what that part does here.
 
 {header}
 {chr(10).join(h2_rows)}
