@@ -247,14 +247,13 @@ impl PressureSolver {
         let offsets = &self.boundary_offset;
         let jump = surface.and_then(|s| s.jump_in_equation());
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
-            let denser = (fraction.has_pairs_across(i) && normal[i].norm_squared() > 0.0)
-                .then(|| {
-                    denser_side_acceleration(
-                        operators, neighbours, cloud, boundary, offsets, fraction, jump, normal[i],
-                        i,
-                    )
-                })
-                .flatten();
+            let denser = if fraction.has_pairs_across(i) && normal[i].norm_squared() > 0.0 {
+                denser_side_acceleration(
+                    operators, neighbours, cloud, boundary, offsets, fraction, jump, normal[i], i,
+                )
+            } else {
+                None
+            };
             *u -= dt
                 * denser.unwrap_or_else(|| {
                     pressure_acceleration(
@@ -280,22 +279,36 @@ pub fn pressure_acceleration(
     jump: Option<&InterfaceTension>,
     i: usize,
 ) -> Vector {
-    let n = cloud.len();
     let p_i = cloud.pressure[i];
     let rho_i = cloud.density[i];
     let start = neighbours.offsets[i] as usize;
     operators.pair_gradient_at(neighbours, i, |pair, j| {
         let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
-        if j < n {
-            (cloud.pressure[j] - p_i - surface)
-                * inverse_density_mean(mean, rho_i, cloud.density[j], fraction.get(i, pair - start))
-        } else {
-            let s = boundary[j - n].source as usize;
-            let p_b = cloud.pressure[s] + boundary_offset[j - n];
-            (p_b - p_i - surface)
-                * inverse_density_mean(mean, rho_i, cloud.density[s], fraction.get(i, pair - start))
-        }
+        (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
+            * inverse_density_mean(
+                mean,
+                rho_i,
+                density_of(cloud, boundary, j),
+                fraction.get(i, pair - start),
+            )
     })
+}
+
+/// p of point or boundary point `j`, Pa: a boundary point carries its
+/// source's pressure plus the Neumann offset q_b.
+#[inline]
+fn neighbour_pressure(
+    cloud: &PointCloud,
+    boundary: &[BoundaryPoint],
+    boundary_offset: &[Real],
+    j: usize,
+) -> Real {
+    let n = cloud.len();
+    if j < n {
+        cloud.pressure[j]
+    } else {
+        cloud.pressure[boundary[j - n].source as usize] + boundary_offset[j - n]
+    }
 }
 
 /// ∇p/ρ at a point of the denser fluid next to the interface: the weighted
@@ -317,7 +330,6 @@ fn denser_side_acceleration(
     normal: Vector,
     i: usize,
 ) -> Option<Vector> {
-    let n = cloud.len();
     let rho_i = cloud.density[i];
     let phase = cloud.phase[i];
     let p_i = cloud.pressure[i];
@@ -329,14 +341,10 @@ fn denser_side_acceleration(
         let j = j as usize;
         let w = operators.weight[start + k];
         let x = operators.separation[start + k];
-        let (p_j, rho_j) = if j < n {
-            (cloud.pressure[j], cloud.density[j])
-        } else {
-            let s = boundary[j - n].source as usize;
-            (cloud.pressure[s] + boundary_offset[j - n], cloud.density[s])
-        };
+        let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
         let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
         let e = if phase_of(cloud, boundary, j) != phase {
+            let rho_j = density_of(cloud, boundary, j);
             if rho_j >= rho_i {
                 return None;
             }

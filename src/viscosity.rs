@@ -56,9 +56,10 @@ pub const STIFFNESS_LIMIT: Real = 1.0;
 
 /// The rest of the viscous stress where μ varies: ∇·(μ(∇u + ∇uᵀ)) =
 /// ∇·(μ∇u) + (∇u)ᵀ∇μ for ∇·u = 0. Adds Δt (∇u)ᵀ∇μ/ρ_i, with both gradients
-/// by Eq. 5, to `out` at the points with a neighbour of another viscosity (∇μ
-/// is zero elsewhere), scaled down where it would be stiffer than
-/// [`STIFFNESS_LIMIT`]. `velocity` holds fluid then boundary point velocities.
+/// by Eq. 5, to `out` at the points with a neighbour of the other fluid (∇μ
+/// is zero elsewhere; the caller calls it only when the fluids' viscosities
+/// differ), scaled down where it would be stiffer than [`STIFFNESS_LIMIT`].
+/// `velocity` holds fluid then boundary point velocities.
 #[allow(clippy::too_many_arguments)]
 pub fn add_transposed_stress(
     operators: &Operators,
@@ -76,13 +77,6 @@ pub fn add_transposed_stress(
             return;
         }
         let mu_i = cloud.viscosity[i];
-        if neighbours
-            .of(i)
-            .iter()
-            .all(|&j| viscosity_of(cloud, boundary, j as usize) == mu_i)
-        {
-            return;
-        }
         let ui = velocity[i];
         let grad_u = operators.vector_gradient_at(neighbours, i, |j| velocity[j] - ui);
         let grad_mu =
