@@ -45,15 +45,17 @@ def _logger(component, instance_name, status, category, message):
 
 
 def run(scene, stop, interval, values, vtk=None, step_finished=None):
-    """Simulates a scene's FMU; returns the result and the wall time. The
-    unit's log lines of the run are in LOG."""
+    """Simulates a scene's FMU (`scene` names one in target/fmu, or is the
+    Path of one); returns the result and the wall time. The unit's log lines
+    of the run are in LOG."""
     values = dict(values)
     if vtk:
         values["output.vtk_dir"] = vtk
         values["output.vtk_interval"] = stop
     LOG.clear()
     started = time.perf_counter()
-    result = simulate_fmu(str(FMU / f"{scene}.fmu"), stop_time=stop, output_interval=interval,
+    fmu = scene if isinstance(scene, Path) else FMU / f"{scene}.fmu"
+    result = simulate_fmu(str(fmu), stop_time=stop, output_interval=interval,
                           start_values=values, logger=_logger, step_finished=step_finished)
     return result, time.perf_counter() - started
 
@@ -220,11 +222,13 @@ def square_scene_fmu(box):
     centred: cases/square_droplet.toml with its domain, walls and regions moved."""
     text = (ROOT / "cases" / "square_droplet.toml").read_text()
     c, h = box / 2, 0.075 / 2
-    text = text.replace("max = [0.2, 0.2]", f"max = [{box}, {box}]")
-    text = text.replace("[[0.0, 0.0], [0.2, 0.0], [0.2, 0.2], [0.0, 0.2]]",
-                        f"[[0.0, 0.0], [{box}, 0.0], [{box}, {box}], [0.0, {box}]]")
-    text = text.replace("min = [0.0625, 0.0625], max = [0.1375, 0.1375]",
-                        f"min = [{c - h}, {c - h}], max = [{c + h}, {c + h}]")
+    for old, new in [("max = [0.2, 0.2]", f"max = [{box}, {box}]"),
+                     ("[[0.0, 0.0], [0.2, 0.0], [0.2, 0.2], [0.0, 0.2]]",
+                      f"[[0.0, 0.0], [{box}, 0.0], [{box}, {box}], [0.0, {box}]]"),
+                     ("min = [0.0625, 0.0625], max = [0.1375, 0.1375]",
+                      f"min = [{c - h}, {c - h}], max = [{c + h}, {c + h}]")]:
+        assert old in text, f"cases/square_droplet.toml no longer has {old!r}"
+        text = text.replace(old, new)
     directory = Path(tempfile.mkdtemp(prefix="mpldd-square-"))
     scene = directory / f"square_droplet_box{box:g}.toml"
     scene.write_text(text)
@@ -252,19 +256,9 @@ def square_droplet(spacings, boxes=(0.3,)):
     plans = [(dr, 0.2) for dr in spacings] + [(spacings[len(spacings) // 2], b) for b in boxes]
     for dr, box in plans:
         values = {"numerics.particle_spacing": dr}
-        fmu = None if box == 0.2 else square_scene_fmu(box)
-        if fmu is None:
-            result, wall, why = run_to_end("square_droplet", 2.6, 0.005, values)
-        else:
-            LOG.clear()
-            started = time.perf_counter()
-            try:
-                result = simulate_fmu(str(fmu), stop_time=2.6, output_interval=0.005, start_values=values,
-                                      logger=_logger)
-                why = None
-            except Exception as error:  # a run that stops is a result too
-                result, why = None, str(error)
-            wall = time.perf_counter() - started
+        fmu = "square_droplet" if box == 0.2 else square_scene_fmu(box)
+        result, wall, why = run_to_end(fmu, 2.6, 0.005, values)
+        if isinstance(fmu, Path):
             shutil.rmtree(fmu.parent, ignore_errors=True)
         label = f"| {dr:g} | {box:g} |"
         if result is None:
