@@ -1,8 +1,23 @@
-//! The contact angle model's angles (method.md, "Dynamic contact angle").
-//! For now the static angle θ_s of Eq. 11–12, the FMU's calculated parameter
-//! `contact_angle.static`; the dynamic model at the triple line builds on it.
-
-use crate::math::Real;
+//! The dynamic contact angle model at walls (method.md, "Dynamic contact
+//! angle"; paper Eq. 11–16).
+//!
+//! The triple line is the set of interface points whose support reaches a
+//! wall and in whose support the wall's first layer of points holds both
+//! fluids: the place where the phase changes along the wall. There the
+//! current angle θ_curr = acos(−n_wall·n̂) (n̂ the interface normal into
+//! fluid 2, n_wall the wall element's normal into the fluid, so θ is measured
+//! inside fluid 2) is pulled to the dynamic angle θ_d = θ_s + Δθ by a
+//! tangential force and a pressure jump (Eq. 15–16, in their dimensionally
+//! consistent reading). A scene with no wall that fluid 2 touches has an empty
+//! triple line and pays one pass over its interface points for finding that.
+use crate::interface::{phase_of, InterfaceGeometry};
+use crate::math::{Real, Vector};
+use crate::neighbours::Neighbours;
+use crate::operators::Operators;
+use crate::points::PointCloud;
+use crate::settings::ContactAngle;
+use crate::walls::{BoundaryPoint, NO_PARENT};
+use rayon::prelude::*;
 
 /// Radius factor r(θ) = (sin³θ / (2 − 3cosθ + cos³θ))^(1/3) of a spherical cap
 /// of contact angle θ (Eq. 11, with the printed denominator's typo corrected to
@@ -31,6 +46,156 @@ pub fn static_angle(advancing: Real, receding: Real) -> Real {
     cosine.clamp(-1.0, 1.0).acos()
 }
 
+/// Dynamic angle θ_d = θ_s + Δθ (Eq. 13–14), rad, at a contact line moving
+/// at `advance_speed` (m/s, positive where fluid 2 advances over the wall).
+/// Δθ = (θ_mda − θ_mdr)·tanh(advance_speed/U_ref); θ_d is kept within
+/// [θ_mdr, θ_mda], the most stable receding and advancing angles (the
+/// paper's "maximum dynamic" angles bound it).
+pub fn dynamic_angle(model: &ContactAngle, advance_speed: Real) -> Real {
+    let hysteresis = model.advancing - model.receding;
+    let change = hysteresis * (advance_speed / model.velocity_scale).tanh();
+    (model.static_angle() + change).clamp(model.receding, model.advancing)
+}
+
+/// One point of the triple line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriplePoint {
+    /// The fluid point.
+    pub index: u32,
+    /// Unit wall tangent pointing out of fluid 2: the direction in which it advances.
+    pub advance: Vector,
+    /// θ_curr, rad.
+    pub current: Real,
+    /// θ_d, rad.
+    pub dynamic: Real,
+}
+
+/// The triple line of one step.
+#[derive(Clone, Debug, Default)]
+pub struct TripleLine {
+    /// Its points, in index order.
+    pub points: Vec<TriplePoint>,
+}
+
+/// Index range of the boundary points made from fluid point `i` (the
+/// boundary points are stored by source, ascending).
+fn own_boundary(boundary: &[BoundaryPoint], i: usize) -> std::ops::Range<usize> {
+    let start = boundary.partition_point(|b| (b.source as usize) < i);
+    let end = start + boundary[start..].partition_point(|b| b.source as usize == i);
+    start..end
+}
+
+/// The wall element nearest to fluid point `i` within the support radius, as
+/// its boundary point (first reflections only).
+fn nearest_wall(boundary: &[BoundaryPoint], i: usize) -> Option<&BoundaryPoint> {
+    boundary[own_boundary(boundary, i)]
+        .iter()
+        .filter(|b| b.parent == NO_PARENT)
+        .min_by(|a, b| a.distance.total_cmp(&b.distance))
+}
+
+impl TripleLine {
+    /// Finds the triple line and its angles for the current interface.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(
+        &mut self,
+        model: &ContactAngle,
+        geometry: &InterfaceGeometry,
+        operators: &Operators,
+        neighbours: &Neighbours,
+        cloud: &PointCloud,
+        boundary: &[BoundaryPoint],
+        spacing: Real,
+        radius: Real,
+    ) {
+        self.points.clear();
+        if boundary.is_empty() || geometry.interface_points == 0 {
+            return;
+        }
+        let n = cloud.len();
+        // Phase of each point's first wall layer (nearer the wall than one spacing).
+        let wall_layer =
+            |j: usize| -> bool { nearest_wall(boundary, j).is_some_and(|b| b.distance < spacing) };
+        let found: Vec<TriplePoint> = (0..n)
+            .into_par_iter()
+            .filter_map(|i| {
+                if !geometry.is_interface_point[i] {
+                    return None;
+                }
+                let wall = nearest_wall(boundary, i)?;
+                let normal = geometry.normal[i];
+                if normal.norm_squared() == 0.0 {
+                    return None;
+                }
+                // Both fluids on the wall's first layer within i's support.
+                let mut seen = [false; 2];
+                for j in std::iter::once(i).chain(neighbours.of(i).iter().map(|&j| j as usize)) {
+                    if j < n && wall_layer(j) {
+                        seen[crate::points::fluid_index(phase_of(cloud, boundary, j))] = true;
+                    }
+                }
+                if !(seen[0] && seen[1]) {
+                    return None;
+                }
+                let n_wall = wall.normal;
+                // The interface's normal where it meets the wall: from the
+                // circle fitted through it around i, carried to the wall.
+                // (The point's own normal is that of the line fitted through
+                // the interface within its support: the direction of a chord
+                // above the wall, not the interface's at the wall, and it
+                // differs between points a row apart on the same cap.)
+                let circle = crate::surface_tension::fit_circle(
+                    geometry, operators, neighbours, n, radius, i,
+                )?;
+                let normal = circle.meets_line(wall.foot - cloud.position[i], n_wall)?.1;
+                // −n̂ projected on the wall: out of fluid 2, along the wall.
+                let along = -(normal - normal.dot(&n_wall) * n_wall);
+                let length = along.norm();
+                if length < 1e-6 {
+                    return None;
+                }
+                let advance = along / length;
+                let current = (-n_wall.dot(&normal)).clamp(-1.0, 1.0).acos();
+                let speed = cloud.velocity[i].dot(&advance);
+                Some(TriplePoint {
+                    index: i as u32,
+                    advance,
+                    current,
+                    dynamic: dynamic_angle(model, speed),
+                })
+            })
+            .collect();
+        self.points = found;
+    }
+
+    /// Adds the contact angle's pressure jump σ(θ_d − θ_curr)/δr (Eq. 16 in
+    /// its consistent reading) to the Young–Laplace jump of each triple point.
+    pub fn add_jumps(&self, model: &ContactAngle, spacing: Real, jump: &mut [Real]) {
+        for p in &self.points {
+            jump[p.index as usize] += model.sigma * (p.dynamic - p.current) / spacing;
+        }
+    }
+
+    /// Applies the tangential force σ(θ_d − θ_curr)/δr² per volume (Eq. 15 in
+    /// its consistent reading), directed against the advance where θ_curr <
+    /// θ_d (the line recedes) and along it where θ_curr > θ_d, as an
+    /// acceleration over the mean density ρ̄ (an interface force shared by
+    /// both fluids' rows), for `dt`, to `velocity`.
+    pub fn apply_force(
+        &self,
+        model: &ContactAngle,
+        spacing: Real,
+        mean_density: Real,
+        dt: Real,
+        velocity: &mut [Vector],
+    ) {
+        let scale = model.sigma / (spacing * spacing * mean_density);
+        for p in &self.points {
+            velocity[p.index as usize] -= dt * scale * (p.dynamic - p.current) * p.advance;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,5 +218,37 @@ mod tests {
         assert!(s < 0.5 * (a + r), "{}", s.to_degrees());
         // Cap factor of a half sphere (90°): (1/2)^(1/3).
         assert!((cap_radius_factor(Real::to_radians(90.0)) - 0.5f64.cbrt()).abs() < 1e-12);
+    }
+
+    fn model(advancing: Real, receding: Real) -> ContactAngle {
+        ContactAngle {
+            advancing: advancing.to_radians(),
+            receding: receding.to_radians(),
+            velocity_scale: 0.01,
+            sigma: 0.02,
+        }
+    }
+
+    #[test]
+    fn the_dynamic_angle_rises_when_advancing_within_the_hysteresis() {
+        let m = model(100.0, 60.0);
+        let s = m.static_angle();
+        assert!((dynamic_angle(&m, 0.0) - s).abs() < 1e-12);
+        let (fast_on, fast_off) = (dynamic_angle(&m, 1.0), dynamic_angle(&m, -1.0));
+        assert!(
+            (fast_on - m.advancing).abs() < 1e-9,
+            "{}",
+            fast_on.to_degrees()
+        );
+        assert!(
+            (fast_off - m.receding).abs() < 1e-9,
+            "{}",
+            fast_off.to_degrees()
+        );
+        let slow = dynamic_angle(&m, 0.001);
+        assert!(slow > s && slow < m.advancing);
+        // Without hysteresis the line's speed changes nothing.
+        let fixed = model(75.0, 75.0);
+        assert!((dynamic_angle(&fixed, 5.0) - 75f64.to_radians()).abs() < 1e-12);
     }
 }

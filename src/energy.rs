@@ -41,7 +41,8 @@ pub struct Energy {
     /// −Σ m g·x (0 where gravity runs along a periodic axis: its work is
     /// integrated with the inputs' instead).
     pub potential: Real,
-    /// σ × interface length (0 without surface tension).
+    /// σ × interface length, less σ cosθ_s × wetted wall length with the
+    /// contact angle model (0 without surface tension).
     pub surface: Real,
 }
 
@@ -105,8 +106,18 @@ pub fn measure(simulation: &Simulation) -> Energy {
             potential -= m * g.dot(&c.position[i]);
         }
     }
+    // σ × the fluid–fluid length, and with the contact angle model the wall's
+    // part: wetting a length L of wall changes the energy by (σ_SL − σ_SG)L =
+    // −σ cosθ_s L (Young).
     let surface = match simulation.physics.surface_tension.filter(|s| s.sigma > 0.0) {
-        Some(st) if c.count(DISPERSED) > 0 => st.sigma * dispersed_contour(simulation).perimeter,
+        Some(st) if c.count(DISPERSED) > 0 => {
+            let contour = dispersed_contour(simulation);
+            let wall = simulation
+                .physics
+                .contact_angle
+                .map_or(0.0, |ca| -ca.static_angle().cos() * contour.wetted_length);
+            st.sigma * (contour.perimeter + wall)
+        }
         _ => 0.0,
     };
     Energy {

@@ -475,6 +475,15 @@ impl Scene {
                 }),
                 _ => None,
             },
+            contact_angle: match (&self.contact_angle, self.effects.contact_angle) {
+                (Some(ca), true) => Some(crate::settings::ContactAngle {
+                    advancing: ca.advancing.to_radians(),
+                    receding: ca.receding.to_radians(),
+                    velocity_scale: ca.velocity_scale,
+                    sigma: self.surface_tension.as_ref().map_or(0.0, |s| s.sigma),
+                }),
+                _ => None,
+            },
         }
     }
 
@@ -855,6 +864,13 @@ impl Scene {
                         ));
                     }
                     positive("contact_angle.velocity_scale", ca.velocity_scale)?;
+                    if self.surface_tension.as_ref().is_none_or(|s| s.sigma <= 0.0) {
+                        return Err(error(
+                            "effects.contact_angle",
+                            "the contact angle model takes σ of the [surface_tension] table, \
+                             which the scene lacks or sets to 0",
+                        ));
+                    }
                 }
             }
         }

@@ -179,6 +179,27 @@ pub struct SurfaceTension {
     pub initial_guess: PressureGuess,
 }
 
+/// The dynamic contact angle model at walls (method.md, "Dynamic contact
+/// angle"; paper Eq. 11–16). Angles in radians, measured inside fluid 2.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ContactAngle {
+    /// Most stable (maximum dynamic) advancing angle θ_mda, rad.
+    pub advancing: Real,
+    /// Most stable (maximum dynamic) receding angle θ_mdr, rad.
+    pub receding: Real,
+    /// Reference speed U_ref of the velocity correction (Eq. 13), m/s.
+    pub velocity_scale: Real,
+    /// σ of the fluid–fluid interface, N/m: the model's coefficient.
+    pub sigma: Real,
+}
+
+impl ContactAngle {
+    /// θ_s of Eq. 11–12, rad.
+    pub fn static_angle(&self) -> Real {
+        crate::contact_angle::static_angle(self.advancing, self.receding)
+    }
+}
+
 /// Everything physical about a run: the two fluids and the body forces.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Physics {
@@ -190,6 +211,8 @@ pub struct Physics {
     pub body_acceleration: Vector,
     /// Surface tension, when the scene has it switched on.
     pub surface_tension: Option<SurfaceTension>,
+    /// The contact angle model, when the scene has it switched on.
+    pub contact_angle: Option<ContactAngle>,
 }
 
 impl Physics {

@@ -217,6 +217,8 @@ struct Workspace {
     shift: Vec<Vector>,
     /// Curvature and Young–Laplace jumps (scenes with surface tension).
     tension: crate::surface_tension::InterfaceTension,
+    /// Where the interface meets a wall (scenes with the contact angle model).
+    triple_line: crate::contact_angle::TripleLine,
     /// The one sparse-matrix buffer, lent to the viscous and the pressure solve in turn.
     matrix: crate::linear_solver::CsrMatrix,
 }
@@ -411,6 +413,11 @@ impl Simulation {
         &self.work.tension.curvature
     }
 
+    /// The triple line of the last step (empty without the contact angle model).
+    pub fn triple_line(&self) -> &crate::contact_angle::TripleLine {
+        &self.work.triple_line
+    }
+
     /// The boundary points of the last step.
     pub fn boundary_points(&self) -> &[BoundaryPoint] {
         &self.work.boundary
@@ -527,6 +534,24 @@ impl Simulation {
                 radius,
             );
         }
+        // The contact angle model at the triple line: its jump joins the
+        // Young–Laplace one, its force joins the prediction below.
+        let contact_angle = self.physics.contact_angle.filter(|c| c.sigma > 0.0);
+        if let Some(model) = &contact_angle {
+            w.triple_line.update(
+                model,
+                &w.interface,
+                &w.operators,
+                &w.neighbours,
+                &self.cloud,
+                &w.boundary,
+                spacing,
+                radius,
+            );
+            if surface_tension.is_some() {
+                w.triple_line.add_jumps(model, spacing, &mut w.tension.jump);
+            }
+        }
         let surface = surface_tension.map(|settings| crate::pressure::SurfaceTerms {
             tension: &w.tension,
             settings,
@@ -631,6 +656,16 @@ impl Simulation {
                 &w.neighbours,
                 &self.cloud,
                 &w.boundary,
+                dt,
+                &mut w.predicted,
+            );
+        }
+
+        if let Some(model) = &contact_angle {
+            w.triple_line.apply_force(
+                model,
+                spacing,
+                self.physics.mean_density(),
                 dt,
                 &mut w.predicted,
             );

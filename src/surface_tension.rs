@@ -143,24 +143,23 @@ impl InterfaceTension {
     }
 }
 
-/// κ at interface point i from a weighted algebraic circle fit (Pratt 1987)
-/// through the interface reference points of the interface points within
-/// 2 r_s (neighbours and their neighbours) on i's side of a thin film (normals
-/// within 90° of i's): A|q|² + B·q + D = 0 with |B|² − 4AD = 1, so κ = 2|A|,
-/// positive where the circle's centre lies in fluid 2. Exact for a circle,
-/// zero for a line, and independent of the frame: a sharp tip, where the
-/// normal fitted through the points can be off by 90°, still gets its
-/// curvature (a parabola in that frame gave κ of the wrong sign there, and
-/// the oscillating square droplet shed points from its tips).
+/// The circle (or line) fitted through the interface around interface point
+/// i: a weighted algebraic circle fit (Pratt 1987) through the interface
+/// reference points of the interface points within 2 r_s (neighbours and
+/// their neighbours) on i's side of a thin film (normals within 90° of i's):
+/// A|q|² + B·q + D = 0 with |B|² − 4AD = 1. Independent of the frame: a sharp
+/// tip, where the normal fitted through the points can be off by 90°, still
+/// gets its curvature (a parabola in that frame gave κ of the wrong sign
+/// there, and the oscillating square droplet shed points from its tips).
 /// None where the points do not determine it.
-fn fit_curvature(
+pub(crate) fn fit_circle(
     geometry: &InterfaceGeometry,
     operators: &Operators,
     neighbours: &Neighbours,
     n: usize,
     radius: Real,
     i: usize,
-) -> Option<Real> {
+) -> Option<InterfaceCircle> {
     debug_assert_eq!(DIM, 2, "the curvature fit is written for 2D");
     if !geometry.is_interface_point[i] || geometry.normal[i].norm_squared() == 0.0 {
         return None;
@@ -206,10 +205,127 @@ fn fit_curvature(
         return None;
     }
     let (a, centre) = crate::math::pratt_circle(&samples)?;
-    if a == 0.0 {
-        return Some(0.0);
+    let curvature = if a == 0.0 {
+        0.0
+    } else {
+        centre.dot(&normal).signum() * 2.0 * a.abs() / reach
+    };
+    curvature.is_finite().then_some(InterfaceCircle {
+        origin,
+        curvature,
+        centre: origin + reach * centre,
+        normal,
+    })
+}
+
+/// The interface around one point as a circle (a line where κ = 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct InterfaceCircle {
+    /// The point's interface reference point, relative to the point, m.
+    pub origin: Vector,
+    /// κ, 1/m, positive where the centre lies in fluid 2.
+    pub curvature: Real,
+    /// Centre relative to the point, m (meaningless where κ = 0).
+    pub centre: Vector,
+    /// The point's interface normal into fluid 2.
+    pub normal: Vector,
+}
+
+impl InterfaceCircle {
+    /// Where the circle meets the line through `foot` (relative to the point)
+    /// with unit normal `line_normal`, nearest to the point's reference
+    /// point, and the circle's unit normal into fluid 2 there; None where it
+    /// does not reach the line.
+    pub fn meets_line(&self, foot: Vector, line_normal: Vector) -> Option<(Vector, Vector)> {
+        if self.curvature == 0.0 {
+            // A line through the reference point with the point's normal.
+            let t = Vector::new(-self.normal[1], self.normal[0]);
+            let along = t.dot(&line_normal);
+            if along.abs() < 1e-9 {
+                return None;
+            }
+            let s = (foot - self.origin).dot(&line_normal) / along;
+            return Some((self.origin + s * t, self.normal));
+        }
+        let r = 1.0 / self.curvature.abs();
+        let d = (self.centre - foot).dot(&line_normal);
+        if d.abs() > r {
+            return None;
+        }
+        let t = Vector::new(-line_normal[1], line_normal[0]);
+        let base = self.centre - d * line_normal;
+        let half = (r * r - d * d).sqrt();
+        let (p, q) = (base + half * t, base - half * t);
+        let hit = if (p - self.origin).norm_squared() <= (q - self.origin).norm_squared() {
+            p
+        } else {
+            q
+        };
+        // Into fluid 2: towards the centre where it lies in fluid 2.
+        let normal = self.curvature.signum() * (self.centre - hit) / r;
+        Some((hit, normal))
     }
-    let side = centre.dot(&normal).signum();
-    let kappa = side * 2.0 * a.abs() / reach;
-    kappa.is_finite().then_some(kappa)
+}
+
+/// κ at interface point i from the fitted circle ([`fit_circle`]): exact for
+/// a circle, zero for a line.
+fn fit_curvature(
+    geometry: &InterfaceGeometry,
+    operators: &Operators,
+    neighbours: &Neighbours,
+    n: usize,
+    radius: Real,
+    i: usize,
+) -> Option<Real> {
+    fit_circle(geometry, operators, neighbours, n, radius, i).map(|c| c.curvature)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A circle of radius `r` meeting the floor y = 0 at `degrees` inside
+    /// fluid 2 (the circle's inside), seen from a point at `x`.
+    fn cap(r: Real, degrees: Real) -> InterfaceCircle {
+        let theta = degrees.to_radians();
+        let centre = Vector::new(0.0, -r * theta.cos());
+        // A point on the arc at its top, with the normal into the circle.
+        let top = centre + Vector::new(0.0, r);
+        InterfaceCircle {
+            origin: Vector::zeros(),
+            curvature: 1.0 / r,
+            centre: centre - top,
+            normal: Vector::new(0.0, -1.0),
+        }
+    }
+
+    #[test]
+    fn a_circle_meets_a_line_at_its_angle() {
+        let floor = Vector::new(0.0, 1.0);
+        for degrees in [30.0, 60.0, 90.0, 120.0, 150.0] {
+            let r = 0.05;
+            let c = cap(r, degrees);
+            // The floor, relative to the top point of the arc.
+            let top_height = r - r * degrees.to_radians().cos();
+            let foot = Vector::new(0.0, -top_height);
+            let (hit, normal) = c.meets_line(foot, floor).unwrap();
+            let angle = (-floor.dot(&normal)).acos().to_degrees();
+            assert!((angle - degrees).abs() < 1e-9, "{degrees}: {angle}");
+            assert!((hit[1] + top_height).abs() < 1e-12);
+            let chord = r * degrees.to_radians().sin();
+            assert!((hit[0].abs() - chord).abs() < 1e-12);
+        }
+        // A circle that does not reach the line.
+        let c = cap(0.05, 90.0);
+        assert!(c.meets_line(Vector::new(0.0, -0.2), floor).is_none());
+        // A line meets it at the angle of its normal.
+        let line = InterfaceCircle {
+            origin: Vector::zeros(),
+            curvature: 0.0,
+            centre: Vector::zeros(),
+            normal: Vector::new(-(1.0 as Real).sqrt() * 0.6, -0.8),
+        };
+        let (_, normal) = line.meets_line(Vector::new(0.0, -0.01), floor).unwrap();
+        assert!((normal - line.normal).norm() < 1e-12);
+    }
 }

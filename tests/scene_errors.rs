@@ -125,3 +125,15 @@ fn bad_values_set_by_name_are_refused_and_named() {
     assert_eq!(scene, Scene::from_toml(GOOD).unwrap());
     scene.try_build().unwrap();
 }
+
+#[test]
+fn the_contact_angle_model_needs_sigma() {
+    let text = format!(
+        "{GOOD}\n[effects]\ncontact_angle = true\n[contact_angle]\nadvancing = 60.0\nreceding = 60.0\n"
+    );
+    let message = error_of(&text);
+    assert!(
+        message.contains("effects.contact_angle") && message.contains("[surface_tension]"),
+        "{message}"
+    );
+}

@@ -61,3 +61,41 @@ fn a_droplet_off_the_floor_wets_nothing() {
     assert_eq!(o.wetted_length, 0.0);
     assert_eq!(o.contact_angle, [180.0, 180.0]);
 }
+
+/// The contact angle model finds the triple line of a cap on the floor at its
+/// two ends only, and measures there (θ_curr, from the circle fitted through
+/// the interface and carried to the wall) the cap's angle.
+#[test]
+fn the_triple_line_of_a_cap_shows_its_angle() {
+    for degrees in [60.0_f64, 90.0, 120.0] {
+        let (mut scene, radius) = cap(degrees);
+        let ca = scene.contact_angle.as_mut().unwrap();
+        ca.advancing = degrees;
+        ca.receding = degrees;
+        let mut simulation = scene.build();
+        simulation.step(1e-6).unwrap();
+        let spacing = simulation.numerics.particle_spacing;
+        let reach = simulation.support_radius() + spacing;
+        let half_chord = radius * degrees.to_radians().sin();
+        let points = &simulation.triple_line().points;
+        let mut ends = [0usize; 2];
+        let mut worst: f64 = 0.0;
+        for p in points {
+            let x = simulation.cloud.position[p.index as usize];
+            let end = (x[0] > 0.1) as usize;
+            let contact = 0.1 + if end == 1 { half_chord } else { -half_chord };
+            assert!(
+                (x[0] - contact).abs() < reach && x[1] < reach,
+                "{degrees}°: a triple point at {x:?}, away from the contact point {contact}"
+            );
+            ends[end] += 1;
+            worst = worst.max((p.current.to_degrees() - degrees).abs());
+        }
+        println!(
+            "cap of {degrees}°: {} triple points ({ends:?} left/right), θ_curr within {worst:.2}°",
+            points.len()
+        );
+        assert!(ends[0] > 0 && ends[1] > 0, "{ends:?}");
+        assert!(worst < 3.0, "{degrees}°: θ_curr off by {worst}°");
+    }
+}
