@@ -15,9 +15,10 @@ use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
 use crate::operators::Operators;
 use crate::points::PointCloud;
-use crate::settings::ContactAngle;
+use crate::settings::{ContactAngle, ContactAngleModel};
 use crate::walls::{BoundaryPoint, NO_PARENT};
 use rayon::prelude::*;
+use std::f64::consts::FRAC_PI_2;
 
 /// Radius factor r(θ) = (sin³θ / (2 − 3cosθ + cos³θ))^(1/3) of a spherical cap
 /// of contact angle θ (Eq. 11, with the printed denominator's typo corrected to
@@ -68,6 +69,29 @@ pub struct TriplePoint {
     pub current: Real,
     /// θ_d, rad.
     pub dynamic: Real,
+    /// Where the interface meets the wall (the fitted circle's contact point), m.
+    pub contact: Vector,
+    /// The wall's unit normal into the fluid.
+    pub wall_normal: Vector,
+    /// The angle at which the curvature fit continues the interface beyond
+    /// the wall, rad: θ_d with wall adhesion, 90° (a neutral wall) otherwise.
+    pub wall_angle: Real,
+}
+
+impl TriplePoint {
+    /// The line through the contact point along the interface normal of
+    /// `wall_angle`: mirrored through it, the interface continues beyond the
+    /// wall at that angle (through the wall's own line at 90°).
+    pub fn mirror(&self) -> crate::surface_tension::Mirror {
+        let angle = self.wall_angle;
+        let tangent = -angle.cos() * self.advance + angle.sin() * self.wall_normal;
+        crate::surface_tension::Mirror {
+            point: self.contact,
+            normal: tangent,
+            wall_point: self.contact,
+            wall_normal: self.wall_normal,
+        }
+    }
 }
 
 /// The triple line of one step.
@@ -99,7 +123,7 @@ impl TripleLine {
     #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
-        model: &ContactAngle,
+        model: Option<&ContactAngle>,
         geometry: &InterfaceGeometry,
         operators: &Operators,
         neighbours: &Neighbours,
@@ -145,9 +169,16 @@ impl TripleLine {
                 // above the wall, not the interface's at the wall, and it
                 // differs between points a row apart on the same cap.)
                 let circle = crate::surface_tension::fit_circle(
-                    geometry, operators, neighbours, n, radius, i,
+                    geometry,
+                    operators,
+                    neighbours,
+                    n,
+                    radius,
+                    i,
+                    cloud.position[i],
+                    &[],
                 )?;
-                let normal = circle.meets_line(wall.foot - cloud.position[i], n_wall)?.1;
+                let (hit, normal) = circle.meets_line(wall.foot - cloud.position[i], n_wall)?;
                 // −n̂ projected on the wall: out of fluid 2, along the wall.
                 let along = -(normal - normal.dot(&n_wall) * n_wall);
                 let length = along.norm();
@@ -157,11 +188,18 @@ impl TripleLine {
                 let advance = along / length;
                 let current = (-n_wall.dot(&normal)).clamp(-1.0, 1.0).acos();
                 let speed = cloud.velocity[i].dot(&advance);
+                let dynamic = model.map_or(FRAC_PI_2, |m| dynamic_angle(m, speed));
                 Some(TriplePoint {
                     index: i as u32,
                     advance,
                     current,
-                    dynamic: dynamic_angle(model, speed),
+                    dynamic,
+                    contact: cloud.position[i] + hit,
+                    wall_normal: n_wall,
+                    wall_angle: match model.map(|m| m.model) {
+                        Some(ContactAngleModel::Adhesion) => dynamic,
+                        _ => FRAC_PI_2,
+                    },
                 })
             })
             .collect();
@@ -226,6 +264,7 @@ mod tests {
             receding: receding.to_radians(),
             velocity_scale: 0.01,
             sigma: 0.02,
+            model: ContactAngleModel::Adhesion,
         }
     }
 

@@ -356,6 +356,9 @@ pub struct ContactAngleSpec {
     /// Reference speed U_ref of the velocity correction (Eq. 13), m/s.
     #[serde(default = "unit_speed")]
     pub velocity_scale: Real,
+    /// How the angle acts at the triple line.
+    #[serde(default)]
+    pub model: crate::settings::ContactAngleModel,
 }
 
 fn unit_speed() -> Real {
@@ -481,6 +484,7 @@ impl Scene {
                     receding: ca.receding.to_radians(),
                     velocity_scale: ca.velocity_scale,
                     sigma: self.surface_tension.as_ref().map_or(0.0, |s| s.sigma),
+                    model: ca.model,
                 }),
                 _ => None,
             },

@@ -191,6 +191,24 @@ pub struct ContactAngle {
     pub velocity_scale: Real,
     /// σ of the fluid–fluid interface, N/m: the model's coefficient.
     pub sigma: Real,
+    /// How the angle acts at the triple line.
+    pub model: ContactAngleModel,
+}
+
+/// How the contact angle acts at the triple line (docs/method.md, "Dynamic
+/// contact angle").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactAngleModel {
+    /// Wall adhesion: the curvature fit sees the interface continued beyond
+    /// the wall at θ_d (its reference points mirrored through the line along
+    /// θ_d's normal at the contact point), so the Young–Laplace jump carries
+    /// the contact line's pull; a cap of angle θ_d is in discrete balance.
+    #[default]
+    Adhesion,
+    /// The paper's Eq. 15 force and Eq. 16 jump in their consistent reading,
+    /// on a neutral (90°) wall: kept to measure (unstable, docs/method.md).
+    Printed,
 }
 
 impl ContactAngle {

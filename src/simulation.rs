@@ -9,7 +9,9 @@ use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::pressure::PressureSolver;
-use crate::settings::{Numerics, Physics, SurfaceTensionModel, ViscosityScheme, ViscousStress};
+use crate::settings::{
+    ContactAngleModel, Numerics, Physics, SurfaceTensionModel, ViscosityScheme, ViscousStress,
+};
 use crate::shifting;
 use crate::time_step::{self, TimeStepLimits};
 use crate::viscosity::{self, ImplicitViscosity};
@@ -523,23 +525,17 @@ impl Simulation {
             &w.boundary,
             spacing,
         );
-        let surface_tension = self.physics.surface_tension.filter(|s| s.sigma > 0.0);
-        if let Some(st) = &surface_tension {
-            w.tension.update(
-                st,
-                &w.interface,
-                &w.operators,
-                &w.neighbours,
-                &self.cloud,
-                radius,
-            );
-        }
-        // The contact angle model at the triple line: its jump joins the
-        // Young–Laplace one, its force joins the prediction below.
+        // The contact angle model at the triple line: it sets how the
+        // interface continues beyond the wall in the curvature fit, its
+        // force joins the prediction below.
         let contact_angle = self.physics.contact_angle.filter(|c| c.sigma > 0.0);
-        if let Some(model) = &contact_angle {
+        let surface_tension = self.physics.surface_tension.filter(|s| s.sigma > 0.0);
+        let wetting =
+            !self.walls.is_empty() && (contact_angle.is_some() || surface_tension.is_some());
+        w.triple_line.points.clear();
+        if wetting {
             w.triple_line.update(
-                model,
+                contact_angle.as_ref(),
                 &w.interface,
                 &w.operators,
                 &w.neighbours,
@@ -548,7 +544,20 @@ impl Simulation {
                 spacing,
                 radius,
             );
-            if surface_tension.is_some() {
+        }
+        if let Some(st) = &surface_tension {
+            w.tension.update(
+                st,
+                &w.interface,
+                &w.operators,
+                &w.neighbours,
+                &self.cloud,
+                wetting.then_some(&w.triple_line),
+                radius,
+            );
+        }
+        if let Some(model) = &contact_angle {
+            if surface_tension.is_some() && model.model == ContactAngleModel::Printed {
                 w.triple_line.add_jumps(model, spacing, &mut w.tension.jump);
             }
         }
@@ -662,13 +671,15 @@ impl Simulation {
         }
 
         if let Some(model) = &contact_angle {
-            w.triple_line.apply_force(
-                model,
-                spacing,
-                self.physics.mean_density(),
-                dt,
-                &mut w.predicted,
-            );
+            if model.model == ContactAngleModel::Printed {
+                w.triple_line.apply_force(
+                    model,
+                    spacing,
+                    self.physics.mean_density(),
+                    dt,
+                    &mut w.predicted,
+                );
+            }
         }
 
         timings.prediction = clock.lap();

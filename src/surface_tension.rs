@@ -41,6 +41,7 @@ impl InterfaceTension {
         operators: &Operators,
         neighbours: &Neighbours,
         cloud: &PointCloud,
+        triple_line: Option<&crate::contact_angle::TripleLine>,
         radius: Real,
     ) {
         let n = cloud.len();
@@ -50,7 +51,32 @@ impl InterfaceTension {
         // points within twice the support radius.
         let fitted: Vec<Option<Real>> = (0..n)
             .into_par_iter()
-            .map(|i| fit_curvature(geometry, operators, neighbours, n, radius, i))
+            .map(|i| {
+                if !geometry.is_interface_point[i] {
+                    return None;
+                }
+                let x = cloud.position[i];
+                // Where the interface meets a wall: continued beyond it at the
+                // contact angle (the nearest contact point on each wall).
+                let reach = 3.0 * radius;
+                let mut mirrors: Vec<(Vector, Real, crate::surface_tension::Mirror)> = Vec::new();
+                for p in triple_line.map_or(&[][..], |t| &t.points[..]) {
+                    let d = (p.contact - x).norm_squared();
+                    if d >= reach * reach {
+                        continue;
+                    }
+                    match mirrors
+                        .iter_mut()
+                        .find(|m| (m.0 - p.wall_normal).norm_squared() < 1e-12)
+                    {
+                        Some(m) if m.1 <= d => {}
+                        Some(m) => *m = (p.wall_normal, d, p.mirror()),
+                        None => mirrors.push((p.wall_normal, d, p.mirror())),
+                    }
+                }
+                let mirrors: Vec<Mirror> = mirrors.into_iter().map(|m| m.2).collect();
+                fit_curvature(geometry, operators, neighbours, n, radius, i, x, &mirrors)
+            })
             .collect();
         // Every point with a neighbour of the other fluid: its own κ, or that of
         // the nearest interface point that has one.
@@ -152,6 +178,7 @@ impl InterfaceTension {
 /// gets its curvature (a parabola in that frame gave κ of the wrong sign
 /// there, and the oscillating square droplet shed points from its tips).
 /// None where the points do not determine it.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn fit_circle(
     geometry: &InterfaceGeometry,
     operators: &Operators,
@@ -159,6 +186,8 @@ pub(crate) fn fit_circle(
     n: usize,
     radius: Real,
     i: usize,
+    position: Vector,
+    mirrors: &[Mirror],
 ) -> Option<InterfaceCircle> {
     debug_assert_eq!(DIM, 2, "the curvature fit is written for 2D");
     if !geometry.is_interface_point[i] || geometry.normal[i].norm_squared() == 0.0 {
@@ -194,8 +223,25 @@ pub(crate) fn fit_circle(
     points.dedup_by_key(|p| p.0);
     // Relative to i's own reference point, in units of the reach.
     let origin = geometry.plane_offset[i];
+    // Beyond walls: the points' images through each mirror that fall there.
+    let mut images = Vec::new();
+    for m in mirrors {
+        for &(_, q) in &points {
+            let image = q - 2.0 * (q + position - m.point).dot(&m.normal) * m.normal;
+            let height = (image + position - m.wall_point).dot(&m.wall_normal);
+            if height < 0.0 {
+                images.push((u32::MAX, image));
+            } else if (q + position - m.wall_point).dot(&m.wall_normal) > 0.0 {
+                // An image on the fluid's side (the interface more than 45°
+                // off the mirror's angle): folded back through the wall, it
+                // still bends the continuation the way the angle pulls.
+                images.push((u32::MAX, image - 2.0 * height * m.wall_normal));
+            }
+        }
+    }
     let samples: Vec<(Vector, Real)> = points
         .iter()
+        .chain(images.iter())
         .filter_map(|&(_, q)| {
             let w = kernel::weight(q.norm(), reach);
             (w > 0.0).then(|| ((q - origin) / reach, w))
@@ -216,6 +262,24 @@ pub(crate) fn fit_circle(
         centre: origin + reach * centre,
         normal,
     })
+}
+
+/// A line through which the interface near a wall is continued in the
+/// curvature fit: the fit's reference points mirrored through it, kept where
+/// their images lie beyond the wall. The wall's own line continues the
+/// interface at 90° (the symmetric image a free-slip wall is); a line through
+/// the contact point along the normal of a prescribed angle continues it at
+/// that angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mirror {
+    /// A point of the mirror line, m (absolute).
+    pub point: Vector,
+    /// Unit normal of the mirror line.
+    pub normal: Vector,
+    /// A point of the wall line, m (absolute).
+    pub wall_point: Vector,
+    /// The wall's unit normal into the fluid.
+    pub wall_normal: Vector,
 }
 
 /// The interface around one point as a circle (a line where κ = 0).
@@ -269,6 +333,7 @@ impl InterfaceCircle {
 
 /// κ at interface point i from the fitted circle ([`fit_circle`]): exact for
 /// a circle, zero for a line.
+#[allow(clippy::too_many_arguments)]
 fn fit_curvature(
     geometry: &InterfaceGeometry,
     operators: &Operators,
@@ -276,8 +341,13 @@ fn fit_curvature(
     n: usize,
     radius: Real,
     i: usize,
+    position: Vector,
+    mirrors: &[Mirror],
 ) -> Option<Real> {
-    fit_circle(geometry, operators, neighbours, n, radius, i).map(|c| c.curvature)
+    fit_circle(
+        geometry, operators, neighbours, n, radius, i, position, mirrors,
+    )
+    .map(|c| c.curvature)
 }
 
 #[cfg(test)]

@@ -195,6 +195,7 @@ fn contact_angle(scene: &mut Scene) -> &mut ContactAngleSpec {
         advancing: 90.0,
         receding: 90.0,
         velocity_scale: 1.0,
+        model: Default::default(),
     })
 }
 

@@ -99,3 +99,93 @@ fn the_triple_line_of_a_cap_shows_its_angle() {
         assert!(worst < 3.0, "{degrees}°: θ_curr off by {worst}°");
     }
 }
+
+/// The sessile scene at δr = 0.004 with its droplet a cap of `seed`° (or the
+/// scene's square), the contact angle model at `angle`° (or off), and μ₂ set.
+fn sessile(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> mpldd::simulation::Simulation {
+    let mut scene = match seed {
+        Some(degrees) => cap(degrees).0,
+        None => common::case("sessile_droplet"),
+    };
+    scene.numerics.particle_spacing = Some(0.004);
+    scene.fluid2.viscosity = viscosity;
+    match angle {
+        Some(degrees) => {
+            let ca = scene.contact_angle.as_mut().unwrap();
+            ca.advancing = degrees;
+            ca.receding = degrees;
+        }
+        None => scene.effects.contact_angle = false,
+    }
+    scene.build()
+}
+
+/// Height and wetted length of the circular cap of angle `degrees` and `area`.
+fn cap_shape(degrees: f64, area: f64) -> (f64, f64) {
+    let theta = degrees.to_radians();
+    let radius = (area / (theta - theta.sin() * theta.cos())).sqrt();
+    (radius * (1.0 - theta.cos()), 2.0 * radius * theta.sin())
+}
+
+/// With surface tension alone the wall is neutral (the interface is
+/// continued beyond it as its mirror image in the curvature fit): the square
+/// oscillates and keeps the energy budget. Fitting the interface on its
+/// fluid side only left the contact line without the interface's pull, and
+/// the budget stopped this run at t = 3.3 s.
+#[test]
+fn surface_tension_alone_keeps_the_energy_of_a_droplet_on_a_wall() {
+    let mut simulation = sessile(None, None, 1e-2);
+    let area = Observables::measure(&simulation).area;
+    simulation
+        .advance_to(3.5, |_| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let o = Observables::measure(&simulation);
+    println!(
+        "square, surface tension alone, t = 3.5 s: wetted {:.4} m, height {:.4} m, area {:+.2} %",
+        o.wetted_length,
+        o.height,
+        100.0 * (o.area / area - 1.0)
+    );
+    assert!((o.area / area - 1.0).abs() < 0.01);
+}
+
+/// Wall adhesion: a cap at the model's angle stays at rest (60°, 120°), and a
+/// half disc with the model at 60° spreads to the 60° cap of its area.
+#[test]
+fn caps_settle_at_the_contact_angle() {
+    for degrees in [60.0, 120.0] {
+        let mut simulation = sessile(Some(degrees), Some(degrees), 0.1);
+        simulation
+            .advance_to(1.0, |_| true)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let o = Observables::measure(&simulation);
+        println!(
+            "cap of {degrees}° at rest, t = 1 s: angles {:.2}° / {:.2}°, max speed {:.2e} m/s",
+            o.contact_angle[0], o.contact_angle[1], o.max_speed
+        );
+        assert!(o.max_speed < 2e-3, "{}", o.max_speed);
+        for angle in o.contact_angle {
+            assert!((angle - degrees).abs() < 1.0, "{:?}", o.contact_angle);
+        }
+    }
+    let mut simulation = sessile(Some(90.0), Some(60.0), 0.1);
+    simulation
+        .advance_to(3.5, |_| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let o = Observables::measure(&simulation);
+    let (height, length) = cap_shape(60.0, o.area);
+    println!(
+        "half disc with 60°, t = 3.5 s: height {:.4} m ({:+.2} %), wetted {:.4} m ({:+.2} %), angles {:.2}° / {:.2}°",
+        o.height,
+        100.0 * (o.height / height - 1.0),
+        o.wetted_length,
+        100.0 * (o.wetted_length / length - 1.0),
+        o.contact_angle[0],
+        o.contact_angle[1]
+    );
+    assert!((o.height / height - 1.0).abs() < 0.03);
+    assert!((o.wetted_length / length - 1.0).abs() < 0.03);
+    for angle in o.contact_angle {
+        assert!((angle - 60.0).abs() < 6.0, "{:?}", o.contact_angle);
+    }
+}
