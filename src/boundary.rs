@@ -24,11 +24,22 @@
 use crate::math::{Matrix, Real, Vector};
 use crate::walls::{BoundaryPoint, WallCondition, Walls, NO_PARENT};
 
+/// The velocity condition at boundary point `b`: its wall's, or free slip
+/// where it is marked to slip (next to a moving contact line).
+#[inline]
+fn condition(seg: &crate::walls::WallSegment, b: &BoundaryPoint) -> WallCondition {
+    if b.slip {
+        WallCondition::FreeSlip
+    } else {
+        seg.condition
+    }
+}
+
 /// Velocity of boundary point `b`, given the velocity of its source point.
 #[inline]
 pub fn boundary_velocity(walls: &Walls, b: &BoundaryPoint, source_velocity: &Vector) -> Vector {
     let seg = &walls.segments[b.segment as usize];
-    match seg.condition {
+    match condition(seg, b) {
         WallCondition::NoSlip => 2.0 * seg.velocity - source_velocity,
         WallCondition::FreeSlip => {
             let relative = source_velocity - seg.velocity;
@@ -128,7 +139,7 @@ pub fn fill_pressure_offsets(
 pub fn velocity_map(walls: &Walls, boundary: &[BoundaryPoint], k: usize) -> (Matrix, Vector) {
     let b = &boundary[k];
     let seg = &walls.segments[b.segment as usize];
-    let (r, c) = match seg.condition {
+    let (r, c) = match condition(seg, b) {
         WallCondition::NoSlip => (-Matrix::identity(), 2.0 * seg.velocity),
         WallCondition::FreeSlip => (
             Matrix::identity() - 2.0 * b.normal * b.normal.transpose(),

@@ -206,6 +206,25 @@ impl TripleLine {
         self.points = found;
     }
 
+    /// Marks the boundary points whose source lies within `reach` of a
+    /// contact point as slipping: the contact line moves over a no-slip wall
+    /// with a slip length of the resolution (the usual regularisation of the
+    /// moving contact line's stress singularity; with no slip at all a
+    /// receding line left a cavity of fluid 1 behind it, which collapsed).
+    pub fn let_slip(&self, cloud: &PointCloud, reach: Real, boundary: &mut [BoundaryPoint]) {
+        if self.points.is_empty() {
+            return;
+        }
+        let reach2 = reach * reach;
+        for b in boundary.iter_mut() {
+            let x = cloud.position[b.source as usize];
+            b.slip = self
+                .points
+                .iter()
+                .any(|p| (p.contact - x).norm_squared() < reach2);
+        }
+    }
+
     /// Adds the contact angle's pressure jump σ(θ_d − θ_curr)/δr (Eq. 16 in
     /// its consistent reading) to the Young–Laplace jump of each triple point.
     pub fn add_jumps(&self, model: &ContactAngle, spacing: Real, jump: &mut [Real]) {

@@ -168,7 +168,13 @@ pub fn shift(
         // GAP·δr: a gap opened between the fluids), the point may move towards
         // it by up to half the excess: otherwise nothing fills a gap normal to
         // the interface. Not at walls, whose constraint keeps priority.
-        if let Some(direction) = towards.filter(|_| first == last && nearest_other.0.is_finite()) {
+        if let Some(direction) = towards.filter(|_| nearest_other.0.is_finite()) {
+            // Next to a wall, only along it (a contact line drawing back
+            // leaves its gap along the wall).
+            let mut direction = direction;
+            for b in &boundary[first as usize..last as usize] {
+                direction -= direction.dot(&b.normal) * b.normal;
+            }
             let room = 0.5 * (nearest_other.0 - GAP * spacing);
             let approach = free.dot(&direction);
             if room > 0.0 && approach > 0.0 {

@@ -544,6 +544,9 @@ impl Simulation {
                 spacing,
                 radius,
             );
+            if contact_angle.is_some() {
+                w.triple_line.let_slip(&self.cloud, radius, &mut w.boundary);
+            }
         }
         if let Some(st) = &surface_tension {
             w.tension.update(

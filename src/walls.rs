@@ -72,6 +72,9 @@ pub struct BoundaryPoint {
     /// index of the once-mirrored point it is the mirror image of; [`NO_PARENT`] otherwise.
     /// `foot`, `normal`, `distance` and `segment` then describe the second reflection.
     pub parent: u32,
+    /// Whether the wall lets its source slip here though it is a no-slip
+    /// wall (next to a moving contact line, see contact_angle.rs).
+    pub slip: bool,
 }
 
 /// [`BoundaryPoint::parent`] of a point mirrored once.
@@ -156,6 +159,7 @@ impl Walls {
                     distance: d,
                     segment: s as u32,
                     parent: NO_PARENT,
+                    slip: false,
                 });
             }
             // Near a corner: the image of each once-mirrored point through the
@@ -182,6 +186,7 @@ impl Walls {
                         distance: d,
                         segment: other.segment,
                         parent: k as u32,
+                        slip: false,
                     });
                 }
             }

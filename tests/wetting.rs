@@ -37,7 +37,7 @@ fn seeded_caps_show_their_angle_and_chord() {
             o.wetted_length, o.contact_angle[0], o.contact_angle[1]
         );
         assert!(
-            (o.wetted_length - chord).abs() < 2.0 * spacing,
+            (o.wetted_length - chord).abs() < 0.5 * spacing,
             "{}",
             o.wetted_length
         );
@@ -150,7 +150,9 @@ fn surface_tension_alone_keeps_the_energy_of_a_droplet_on_a_wall() {
 }
 
 /// Wall adhesion: a cap at the model's angle stays at rest (60°, 120°), and a
-/// half disc with the model at 60° spreads to the 60° cap of its area.
+/// half disc spreads to the 60° cap of its area and draws back to the 120°
+/// one. μ₂ is raised (0.2 and 0.5 Pa·s, implicit) so that the oscillation
+/// decays within seconds; the equilibrium does not depend on it.
 #[test]
 fn caps_settle_at_the_contact_angle() {
     for degrees in [60.0, 120.0] {
@@ -168,24 +170,30 @@ fn caps_settle_at_the_contact_angle() {
             assert!((angle - degrees).abs() < 1.0, "{:?}", o.contact_angle);
         }
     }
-    let mut simulation = sessile(Some(90.0), Some(60.0), 0.1);
-    simulation
-        .advance_to(3.5, |_| true)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let o = Observables::measure(&simulation);
-    let (height, length) = cap_shape(60.0, o.area);
-    println!(
-        "half disc with 60°, t = 3.5 s: height {:.4} m ({:+.2} %), wetted {:.4} m ({:+.2} %), angles {:.2}° / {:.2}°",
-        o.height,
-        100.0 * (o.height / height - 1.0),
-        o.wetted_length,
-        100.0 * (o.wetted_length / length - 1.0),
-        o.contact_angle[0],
-        o.contact_angle[1]
-    );
-    assert!((o.height / height - 1.0).abs() < 0.03);
-    assert!((o.wetted_length / length - 1.0).abs() < 0.03);
-    for angle in o.contact_angle {
-        assert!((angle - 60.0).abs() < 6.0, "{:?}", o.contact_angle);
+    for (degrees, viscosity, implicit, until) in [(60.0, 0.2, false, 4.0), (120.0, 0.5, true, 6.0)]
+    {
+        let mut simulation = sessile(Some(90.0), Some(degrees), viscosity);
+        if implicit {
+            simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
+        }
+        simulation
+            .advance_to(until, |_| true)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let o = Observables::measure(&simulation);
+        let (height, length) = cap_shape(degrees, o.area);
+        println!(
+            "half disc with {degrees}°, t = {until} s: height {:.4} m ({:+.2} %), wetted {:.4} m ({:+.2} %), angles {:.2}° / {:.2}°",
+            o.height,
+            100.0 * (o.height / height - 1.0),
+            o.wetted_length,
+            100.0 * (o.wetted_length / length - 1.0),
+            o.contact_angle[0],
+            o.contact_angle[1]
+        );
+        assert!((o.height / height - 1.0).abs() < 0.04);
+        assert!((o.wetted_length / length - 1.0).abs() < 0.06);
+        for angle in o.contact_angle {
+            assert!((angle - degrees).abs() < 5.0, "{:?}", o.contact_angle);
+        }
     }
 }

@@ -93,14 +93,20 @@ impl Observables {
         );
         o.area = c2.area;
         o.continuous_area = c1.area;
-        o.wetted_length = c2.wetted_length;
-        // A droplet that wets no floor shows 180°, a circle touching it at a point.
-        o.contact_angle = wetting::floor_contact_angles(
-            &c2,
-            simulation.domain.min[1],
-            CONTACT_ANGLE_SKIP * spacing,
-        )
-        .map_or([180.0; 2], |(l, r)| [l.to_degrees(), r.to_degrees()]);
+        // A droplet that wets no floor shows 180°, a circle touching it at a
+        // point. Its wetted length on the floor is that between the fitted
+        // circles' feet (the contour's wall pieces reach about a spacing
+        // beyond or short of the contact points, their kernel's width);
+        // elsewhere the contour's wetted length.
+        let floor =
+            wetting::floor_contact(&c2, simulation.domain.min[1], CONTACT_ANGLE_SKIP * spacing);
+        o.contact_angle = floor.map_or([180.0; 2], |c| {
+            [c.angles.0.to_degrees(), c.angles.1.to_degrees()]
+        });
+        o.wetted_length = floor
+            .map(|c| c.wetted_length())
+            .filter(|l| l.is_finite() && *l > 0.0)
+            .unwrap_or(c2.wetted_length);
         o.circularity = if c2.perimeter > 0.0 {
             2.0 * (std::f64::consts::PI * c2.area).sqrt() / c2.perimeter
         } else {

@@ -17,10 +17,26 @@
 use super::contour::Contour;
 use crate::math::{Real, Vector};
 
-/// Apparent contact angles (left, right), radians, of the droplet on the floor
-/// y = `floor` (NaN at an end whose contour does not determine a circle), or
-/// None where the contour does not wet the floor.
-pub fn floor_contact_angles(contour: &Contour, floor: Real, skip: Real) -> Option<(Real, Real)> {
+/// The droplet's contact with the floor, from the circles fitted at its ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloorContact {
+    /// Apparent contact angles (left, right), radians (NaN at an end whose
+    /// contour does not determine a circle).
+    pub angles: (Real, Real),
+    /// Where the fitted circles meet the floor (left, right), m (NaN likewise).
+    pub feet: (Real, Real),
+}
+
+impl FloorContact {
+    /// The wetted length between the fitted feet, m (NaN where an end has none).
+    pub fn wetted_length(&self) -> Real {
+        self.feet.1 - self.feet.0
+    }
+}
+
+/// The droplet's contact with the floor y = `floor`, or None where the
+/// contour does not wet the floor.
+pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<FloorContact> {
     let tolerance = 1e-9 * (1.0 + floor.abs());
     let (left, right) = contour
         .wall_segments
@@ -34,7 +50,7 @@ pub fn floor_contact_angles(contour: &Contour, floor: Real, skip: Real) -> Optio
         return None;
     }
     let middle = 0.5 * (left + right);
-    let angle = |contact: Real, into_droplet: Real| -> Option<Real> {
+    let angle = |contact: Real, into_droplet: Real| -> Option<(Real, Real)> {
         let mut points: Vec<Vector> = contour
             .segments
             .iter()
@@ -64,10 +80,24 @@ pub fn floor_contact_angles(contour: &Contour, floor: Real, skip: Real) -> Optio
             tangent = -tangent;
         }
         let theta = tangent[1].atan2(tangent[0] * into_droplet);
-        theta.is_finite().then_some(theta)
+        theta.is_finite().then_some((theta, x))
     };
-    let or_nan = |theta: Option<Real>| theta.unwrap_or(Real::NAN);
-    Some((or_nan(angle(left, 1.0)), or_nan(angle(right, -1.0))))
+    let nan = (Real::NAN, Real::NAN);
+    let (l, r) = (
+        angle(left, 1.0).unwrap_or(nan),
+        angle(right, -1.0).unwrap_or(nan),
+    );
+    Some(FloorContact {
+        angles: (l.0, r.0),
+        feet: (l.1, r.1),
+    })
+}
+
+/// Apparent contact angles (left, right), radians, of the droplet on the floor
+/// y = `floor` (NaN at an end whose contour does not determine a circle), or
+/// None where the contour does not wet the floor.
+pub fn floor_contact_angles(contour: &Contour, floor: Real, skip: Real) -> Option<(Real, Real)> {
+    floor_contact(contour, floor, skip).map(|c| c.angles)
 }
 
 /// Pratt's circle fit ([`crate::math::pratt_circle`], equal weights, centred
