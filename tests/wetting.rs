@@ -18,7 +18,7 @@ fn cap(degrees: f64) -> (Scene, f64) {
     let droplet = &mut scene.regions[1];
     droplet.rectangle = None;
     droplet.circle = Some(Circle {
-        center: [0.1, -radius * theta.cos()],
+        center: [0.2, -radius * theta.cos()],
         radius,
         mode: None,
     });
@@ -82,8 +82,8 @@ fn the_triple_line_of_a_cap_shows_its_angle() {
         let mut worst: f64 = 0.0;
         for p in points {
             let x = simulation.cloud.position[p.index as usize];
-            let end = (x[0] > 0.1) as usize;
-            let contact = 0.1 + if end == 1 { half_chord } else { -half_chord };
+            let end = (x[0] > 0.2) as usize;
+            let contact = 0.2 + if end == 1 { half_chord } else { -half_chord };
             assert!(
                 (x[0] - contact).abs() < reach && x[1] < reach,
                 "{degrees}°: a triple point at {x:?}, away from the contact point {contact}"
