@@ -10,7 +10,11 @@
 //! the divergence of the normal field; on points, differentiating the normals
 //! (or the smoothed colour) was far noisier (docs/method.md has the numbers).
 //! Points near the interface that are not interface points take κ of the
-//! nearest interface point.
+//! nearest interface point. Near a contact point (the triple line, see
+//! contact_angle.rs) the fit also sees the interface continued beyond the
+//! wall: its reference points mirrored through the line through the contact
+//! point along the normal of the wall's angle (90° without the contact angle
+//! model, the wall's own line; θ_d with wall adhesion).
 
 use crate::interface::{phase_of, InterfaceGeometry};
 use crate::kernel;
@@ -75,7 +79,8 @@ impl InterfaceTension {
                     }
                 }
                 let mirrors: Vec<Mirror> = mirrors.into_iter().map(|m| m.2).collect();
-                fit_curvature(geometry, operators, neighbours, n, radius, i, x, &mirrors)
+                fit_circle(geometry, operators, neighbours, n, radius, i, x, &mirrors)
+                    .map(|c| c.curvature)
             })
             .collect();
         // Every point with a neighbour of the other fluid: its own κ, or that of
@@ -329,25 +334,6 @@ impl InterfaceCircle {
         let normal = self.curvature.signum() * (self.centre - hit) / r;
         Some((hit, normal))
     }
-}
-
-/// κ at interface point i from the fitted circle ([`fit_circle`]): exact for
-/// a circle, zero for a line.
-#[allow(clippy::too_many_arguments)]
-fn fit_curvature(
-    geometry: &InterfaceGeometry,
-    operators: &Operators,
-    neighbours: &Neighbours,
-    n: usize,
-    radius: Real,
-    i: usize,
-    position: Vector,
-    mirrors: &[Mirror],
-) -> Option<Real> {
-    fit_circle(
-        geometry, operators, neighbours, n, radius, i, position, mirrors,
-    )
-    .map(|c| c.curvature)
 }
 
 #[cfg(test)]
