@@ -1,22 +1,26 @@
 //! The dynamic contact angle model at walls (method.md, "Dynamic contact
-//! angle"; paper Eq. 11–16).
+//! angle"; paper Eq. 11–16; docs/method.md, "Walls that the interface meets").
 //!
 //! The triple line is the set of interface points whose support reaches a
 //! wall and in whose support the wall's first layer of points holds both
 //! fluids: the place where the phase changes along the wall. There the
-//! current angle θ_curr = acos(−n_wall·n̂) (n̂ the interface normal into
-//! fluid 2, n_wall the wall element's normal into the fluid, so θ is measured
-//! inside fluid 2) is pulled to the dynamic angle θ_d = θ_s + Δθ by a
-//! tangential force and a pressure jump (Eq. 15–16, in their dimensionally
-//! consistent reading). A scene with no wall that fluid 2 touches has an empty
-//! triple line and pays one pass over its interface points for finding that.
+//! current angle θ_curr = acos(−n_wall·n̂) is measured (n̂ the interface normal
+//! into fluid 2 where the fitted interface meets the wall, n_wall the wall
+//! element's normal into the fluid, so θ is measured inside fluid 2), and the
+//! dynamic angle θ_d = θ_s + Δθ (Eq. 11–14) acts: with wall adhesion (the
+//! default) through the curvature fit, which continues the interface beyond
+//! the wall at θ_d ([`TripleLine::mirrors_near`]); as printed, through the
+//! tangential force and pressure jump of Eq. 15–16. Without the model the
+//! same triple line continues the interface at 90° (a neutral wall). Points
+//! near a contact point slip on the wall ([`TripleLine::let_slip`]).
 use crate::interface::{phase_of, InterfaceGeometry};
 use crate::math::{Real, Vector};
 use crate::neighbours::Neighbours;
 use crate::operators::Operators;
 use crate::points::PointCloud;
 use crate::settings::{ContactAngle, ContactAngleModel};
-use crate::walls::{BoundaryPoint, NO_PARENT};
+use crate::surface_tension::Mirror;
+use crate::walls::{boundary_of, BoundaryPoint, NO_PARENT};
 use rayon::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 
@@ -82,13 +86,11 @@ impl TriplePoint {
     /// The line through the contact point along the interface normal of
     /// `wall_angle`: mirrored through it, the interface continues beyond the
     /// wall at that angle (through the wall's own line at 90°).
-    pub fn mirror(&self) -> crate::surface_tension::Mirror {
+    pub fn mirror(&self) -> Mirror {
         let angle = self.wall_angle;
-        let tangent = -angle.cos() * self.advance + angle.sin() * self.wall_normal;
-        crate::surface_tension::Mirror {
+        Mirror {
             point: self.contact,
-            normal: tangent,
-            wall_point: self.contact,
+            normal: -angle.cos() * self.advance + angle.sin() * self.wall_normal,
             wall_normal: self.wall_normal,
         }
     }
@@ -101,18 +103,10 @@ pub struct TripleLine {
     pub points: Vec<TriplePoint>,
 }
 
-/// Index range of the boundary points made from fluid point `i` (the
-/// boundary points are stored by source, ascending).
-fn own_boundary(boundary: &[BoundaryPoint], i: usize) -> std::ops::Range<usize> {
-    let start = boundary.partition_point(|b| (b.source as usize) < i);
-    let end = start + boundary[start..].partition_point(|b| b.source as usize == i);
-    start..end
-}
-
 /// The wall element nearest to fluid point `i` within the support radius, as
 /// its boundary point (first reflections only).
 fn nearest_wall(boundary: &[BoundaryPoint], i: usize) -> Option<&BoundaryPoint> {
-    boundary[own_boundary(boundary, i)]
+    boundary[boundary_of(boundary, i)]
         .iter()
         .filter(|b| b.parent == NO_PARENT)
         .min_by(|a, b| a.distance.total_cmp(&b.distance))
@@ -147,10 +141,6 @@ impl TripleLine {
                     return None;
                 }
                 let wall = nearest_wall(boundary, i)?;
-                let normal = geometry.normal[i];
-                if normal.norm_squared() == 0.0 {
-                    return None;
-                }
                 // Both fluids on the wall's first layer within i's support.
                 let mut seen = [false; 2];
                 for j in std::iter::once(i).chain(neighbours.of(i).iter().map(|&j| j as usize)) {
@@ -204,6 +194,27 @@ impl TripleLine {
             })
             .collect();
         self.points = found;
+    }
+
+    /// The mirrors through which the curvature fit at `x` continues the
+    /// interface beyond the walls: that of the nearest contact point within
+    /// `reach` on each wall.
+    pub fn mirrors_near(&self, x: Vector, reach: Real) -> Vec<Mirror> {
+        let mut nearest: Vec<(Real, &TriplePoint)> = Vec::new();
+        for p in &self.points {
+            let d = (p.contact - x).norm_squared();
+            if d >= reach * reach {
+                continue;
+            }
+            let same_wall =
+                |q: &TriplePoint| (q.wall_normal - p.wall_normal).norm_squared() < 1e-12;
+            match nearest.iter_mut().find(|(_, q)| same_wall(q)) {
+                Some(best) if best.0 <= d => {}
+                Some(best) => *best = (d, p),
+                None => nearest.push((d, p)),
+            }
+        }
+        nearest.into_iter().map(|(_, p)| p.mirror()).collect()
     }
 
     /// Marks the boundary points whose source lies within `reach` of a

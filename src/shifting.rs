@@ -67,17 +67,6 @@ pub fn shift(
 ) {
     let n = cloud.len();
     work.resize(n, Vector::zeros());
-    // Boundary points come grouped by source (see `Walls::project`): the
-    // walls each point is near are a contiguous range of `boundary`.
-    let mut wall_range = vec![(0u32, 0u32); n];
-    for (k, b) in boundary.iter().enumerate() {
-        let r = &mut wall_range[b.source as usize];
-        if r.0 == r.1 {
-            *r = (k as u32, k as u32 + 1);
-        } else {
-            r.1 = k as u32 + 1;
-        }
-    }
     let positions = &cloud.position;
     let phase = &cloud.phase;
     let max_shift = MAX_SHIFT * spacing;
@@ -152,8 +141,8 @@ pub fn shift(
                 rank = DIM;
             }
         }
-        let (first, last) = wall_range[i];
-        for b in &boundary[first as usize..last as usize] {
+        let walls = &boundary[crate::walls::boundary_of(boundary, i)];
+        for b in walls {
             constrain(b.normal, &mut basis, &mut rank);
         }
         let free = d;
@@ -167,12 +156,10 @@ pub fn shift(
         // Where the other fluid has drawn back (its nearest point further than
         // GAP·δr: a gap opened between the fluids), the point may move towards
         // it by up to half the excess: otherwise nothing fills a gap normal to
-        // the interface. Not at walls, whose constraint keeps priority.
-        if let Some(direction) = towards.filter(|_| nearest_other.0.is_finite()) {
-            // Next to a wall, only along it (a contact line drawing back
-            // leaves its gap along the wall).
-            let mut direction = direction;
-            for b in &boundary[first as usize..last as usize] {
+        // the interface. Next to a wall only along it, the wall's constraint
+        // keeping priority (a contact line drawing back leaves its gap there).
+        if let Some(mut direction) = towards.filter(|_| nearest_other.0.is_finite()) {
+            for b in walls {
                 direction -= direction.dot(&b.normal) * b.normal;
             }
             let room = 0.5 * (nearest_other.0 - GAP * spacing);

@@ -532,8 +532,9 @@ impl Simulation {
         let surface_tension = self.physics.surface_tension.filter(|s| s.sigma > 0.0);
         let wetting =
             !self.walls.is_empty() && (contact_angle.is_some() || surface_tension.is_some());
-        w.triple_line.points.clear();
-        if wetting {
+        if !wetting {
+            w.triple_line.points.clear();
+        } else {
             w.triple_line.update(
                 contact_angle.as_ref(),
                 &w.interface,

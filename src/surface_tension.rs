@@ -61,24 +61,8 @@ impl InterfaceTension {
                 }
                 let x = cloud.position[i];
                 // Where the interface meets a wall: continued beyond it at the
-                // contact angle (the nearest contact point on each wall).
-                let reach = 3.0 * radius;
-                let mut mirrors: Vec<(Vector, Real, crate::surface_tension::Mirror)> = Vec::new();
-                for p in triple_line.map_or(&[][..], |t| &t.points[..]) {
-                    let d = (p.contact - x).norm_squared();
-                    if d >= reach * reach {
-                        continue;
-                    }
-                    match mirrors
-                        .iter_mut()
-                        .find(|m| (m.0 - p.wall_normal).norm_squared() < 1e-12)
-                    {
-                        Some(m) if m.1 <= d => {}
-                        Some(m) => *m = (p.wall_normal, d, p.mirror()),
-                        None => mirrors.push((p.wall_normal, d, p.mirror())),
-                    }
-                }
-                let mirrors: Vec<Mirror> = mirrors.into_iter().map(|m| m.2).collect();
+                // contact angle.
+                let mirrors = triple_line.map_or(Vec::new(), |t| t.mirrors_near(x, 3.0 * radius));
                 fit_circle(geometry, operators, neighbours, n, radius, i, x, &mirrors)
                     .map(|c| c.curvature)
             })
@@ -233,10 +217,10 @@ pub(crate) fn fit_circle(
     for m in mirrors {
         for &(_, q) in &points {
             let image = q - 2.0 * (q + position - m.point).dot(&m.normal) * m.normal;
-            let height = (image + position - m.wall_point).dot(&m.wall_normal);
+            let height = (image + position - m.point).dot(&m.wall_normal);
             if height < 0.0 {
                 images.push((u32::MAX, image));
-            } else if (q + position - m.wall_point).dot(&m.wall_normal) > 0.0 {
+            } else if (q + position - m.point).dot(&m.wall_normal) > 0.0 {
                 // An image on the fluid's side (the interface more than 45°
                 // off the mirror's angle): folded back through the wall, it
                 // still bends the continuation the way the angle pulls.
@@ -277,12 +261,10 @@ pub(crate) fn fit_circle(
 /// that angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mirror {
-    /// A point of the mirror line, m (absolute).
+    /// The contact point, on both the mirror line and the wall's, m (absolute).
     pub point: Vector,
     /// Unit normal of the mirror line.
     pub normal: Vector,
-    /// A point of the wall line, m (absolute).
-    pub wall_point: Vector,
     /// The wall's unit normal into the fluid.
     pub wall_normal: Vector,
 }

@@ -77,6 +77,14 @@ pub struct BoundaryPoint {
     pub slip: bool,
 }
 
+/// Index range of the boundary points made from fluid point `i`:
+/// [`Walls::project`] stores them grouped by source, in ascending order.
+pub fn boundary_of(boundary: &[BoundaryPoint], i: usize) -> std::ops::Range<usize> {
+    let start = boundary.partition_point(|b| (b.source as usize) < i);
+    let end = start + boundary[start..].partition_point(|b| b.source as usize == i);
+    start..end
+}
+
 /// [`BoundaryPoint::parent`] of a point mirrored once.
 pub const NO_PARENT: u32 = u32::MAX;
 

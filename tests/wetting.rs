@@ -120,6 +120,14 @@ fn sessile(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> mpldd::simu
     scene.build()
 }
 
+/// Runs `simulation` to `time` and measures it there.
+fn run_to(simulation: &mut mpldd::simulation::Simulation, time: f64) -> Observables {
+    simulation
+        .advance_to(time, |_| true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    Observables::measure(simulation)
+}
+
 /// Height and wetted length of the circular cap of angle `degrees` and `area`.
 fn cap_shape(degrees: f64, area: f64) -> (f64, f64) {
     let theta = degrees.to_radians();
@@ -136,10 +144,7 @@ fn cap_shape(degrees: f64, area: f64) -> (f64, f64) {
 fn surface_tension_alone_keeps_the_energy_of_a_droplet_on_a_wall() {
     let mut simulation = sessile(None, None, 1e-2);
     let area = Observables::measure(&simulation).area;
-    simulation
-        .advance_to(3.5, |_| true)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let o = Observables::measure(&simulation);
+    let o = run_to(&mut simulation, 3.5);
     println!(
         "square, surface tension alone, t = 3.5 s: wetted {:.4} m, height {:.4} m, area {:+.2} %",
         o.wetted_length,
@@ -157,10 +162,7 @@ fn surface_tension_alone_keeps_the_energy_of_a_droplet_on_a_wall() {
 fn caps_settle_at_the_contact_angle() {
     for degrees in [60.0, 120.0] {
         let mut simulation = sessile(Some(degrees), Some(degrees), 0.1);
-        simulation
-            .advance_to(1.0, |_| true)
-            .unwrap_or_else(|e| panic!("{e}"));
-        let o = Observables::measure(&simulation);
+        let o = run_to(&mut simulation, 1.0);
         println!(
             "cap of {degrees}° at rest, t = 1 s: angles {:.2}° / {:.2}°, max speed {:.2e} m/s",
             o.contact_angle[0], o.contact_angle[1], o.max_speed
@@ -176,10 +178,7 @@ fn caps_settle_at_the_contact_angle() {
         if implicit {
             simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
         }
-        simulation
-            .advance_to(until, |_| true)
-            .unwrap_or_else(|e| panic!("{e}"));
-        let o = Observables::measure(&simulation);
+        let o = run_to(&mut simulation, until);
         let (height, length) = cap_shape(degrees, o.area);
         println!(
             "half disc with {degrees}°, t = {until} s: height {:.4} m ({:+.2} %), wetted {:.4} m ({:+.2} %), angles {:.2}° / {:.2}°",

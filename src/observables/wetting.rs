@@ -93,13 +93,6 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
     })
 }
 
-/// Apparent contact angles (left, right), radians, of the droplet on the floor
-/// y = `floor` (NaN at an end whose contour does not determine a circle), or
-/// None where the contour does not wet the floor.
-pub fn floor_contact_angles(contour: &Contour, floor: Real, skip: Real) -> Option<(Real, Real)> {
-    floor_contact(contour, floor, skip).map(|c| c.angles)
-}
-
 /// Pratt's circle fit ([`crate::math::pratt_circle`], equal weights, centred
 /// and scaled): centre and radius, or None for fewer than three points or
 /// points on a line.
@@ -151,7 +144,8 @@ mod tests {
             let r = 0.1;
             // The cap of angle θ: its centre lies −R cos θ above the floor.
             let contour = cap(r, -r * theta.cos(), 400);
-            let (left, right) = floor_contact_angles(&contour, 0.0, 0.002)
+            let (left, right) = floor_contact(&contour, 0.0, 0.002)
+                .map(|c| c.angles)
                 .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             for (side, measured) in [("left", left), ("right", right)] {
                 assert!(
@@ -167,7 +161,7 @@ mod tests {
     fn no_angle_without_a_wetted_floor() {
         let mut contour = cap(0.1, 0.05, 100);
         contour.wall_segments.clear();
-        assert!(floor_contact_angles(&contour, 0.0, 0.0).is_none());
+        assert!(floor_contact(&contour, 0.0, 0.0).is_none());
     }
 
     /// Points on a lattice of spacing δr in [0, 0.4] × [0, 0.12], fluid 2
@@ -205,7 +199,8 @@ mod tests {
             let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
             let contour = lattice_cap(theta, radius, spacing);
             let (left, right) =
-                floor_contact_angles(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
+                floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
+                    .map(|c| c.angles)
                     .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             println!(
                 "cap of {degrees}° (R = {radius:.4} m): measured {:.2}° / {:.2}°",
