@@ -62,6 +62,24 @@ pub fn dynamic_angle(model: &ContactAngle, advance_speed: Real) -> Real {
     (model.static_angle() + change).clamp(model.receding, model.advancing)
 }
 
+/// How far towards its geometric limit the curvature fit's continuation may
+/// turn from the current angle θ_curr. The interface mirrored through the
+/// line along the normal of θ_m leaves the contact point at 2θ_m − θ_curr
+/// past the straight continuation: beyond the wall only while θ_m lies
+/// between θ_curr/2 and (θ_curr + π)/2. At the limit the image runs along
+/// the wall; further (θ_d = 180° against a line at 90°: a cusp back along
+/// the interface) the fit reads no bend at all. θ_m is θ_d kept within this
+/// fraction of the limits.
+pub const MIRROR_REACH: Real = 0.9;
+
+/// The angle of the curvature fit's continuation, θ_d kept within
+/// [`MIRROR_REACH`] of the limits set by θ_curr, rad.
+pub fn mirror_angle(dynamic: Real, current: Real) -> Real {
+    let lower = current - MIRROR_REACH * 0.5 * current;
+    let upper = current + MIRROR_REACH * 0.5 * (std::f64::consts::PI - current);
+    dynamic.clamp(lower, upper)
+}
+
 /// One point of the triple line.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriplePoint {
@@ -187,7 +205,7 @@ impl TripleLine {
                     contact: cloud.position[i] + hit,
                     wall_normal: n_wall,
                     wall_angle: match model.map(|m| m.model) {
-                        Some(ContactAngleModel::Adhesion) => dynamic,
+                        Some(ContactAngleModel::Adhesion) => mirror_angle(dynamic, current),
                         _ => FRAC_PI_2,
                     },
                 })

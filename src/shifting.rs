@@ -2,7 +2,7 @@
 //! δx = −A r_s² ∇C with C the weight sum normalised by a perfect lattice's),
 //! tangential to the interface so that no point changes phase and the
 //! interface stays sharp (except towards a gap that opened between the
-//! fluids), and tangential to the walls.
+//! fluids), and towards a wall no nearer than half a spacing.
 
 use crate::domain::Domain;
 use crate::interface::InterfaceGeometry;
@@ -20,6 +20,9 @@ pub const MAX_SHIFT: Real = 0.05;
 /// point near the interface may shift towards it (docs/method.md: 1.0 let the
 /// interface rows creep together, 1.6 left the gaps behind a rising bubble).
 pub const GAP: Real = 1.3;
+
+/// The nearest a shift brings a point to a wall, in δr.
+pub const WALL_GAP: Real = 0.5;
 
 /// Σ_j W_ij of a point inside a perfect square lattice of spacing `spacing`.
 pub fn lattice_weight_sum(spacing: Real, radius: Real) -> Real {
@@ -100,8 +103,8 @@ pub fn shift(
             }
         }
         let mut d = -coefficient * radius * radius * gradient / lattice_weight_sum;
-        // No motion along the interface normal or any wall normal: remove the
-        // components along an orthonormal basis of those constraint directions.
+        // No motion along the interface normal: remove the components along an
+        // orthonormal basis of the constraint directions.
         let mut basis: [Vector; DIM] = [Vector::zeros(); DIM];
         let mut rank = 0;
         let constrain = |direction: Vector, basis: &mut [Vector; DIM], rank: &mut usize| {
@@ -142,9 +145,6 @@ pub fn shift(
             }
         }
         let walls = &boundary[crate::walls::boundary_of(boundary, i)];
-        for b in walls {
-            constrain(b.normal, &mut basis, &mut rank);
-        }
         let free = d;
         if rank == DIM {
             d = Vector::zeros();
@@ -171,6 +171,15 @@ pub fn shift(
         let len = d.norm();
         if len > max_shift {
             d *= max_shift / len;
+        }
+        // Towards a wall no nearer than WALL_GAP·δr (the first row of a
+        // lattice); points already nearer do not approach it.
+        for b in walls.iter().filter(|b| b.parent == crate::walls::NO_PARENT) {
+            let along = d.dot(&b.normal);
+            let limit = (WALL_GAP * spacing - b.distance).min(0.0);
+            if along < limit {
+                d += (limit - along) * b.normal;
+            }
         }
         *dx = d;
     });

@@ -196,3 +196,43 @@ fn caps_settle_at_the_contact_angle() {
         }
     }
 }
+
+/// The contact line draws back. A cap seeded at 40° retracts to the 60° cap:
+/// before points next to a wall could shift along its normal, the light fluid
+/// jetted into the gap the receding wedge left at the wall and the energy
+/// budget stopped this run at t = 1.2 s. The square dewets towards 180°: the
+/// curvature fit's continuation is kept within reach of θ_curr
+/// (`contact_angle::mirror_angle`); at θ_d = 180° against the square's 90°
+/// the mirror image was a cusp back along the interface, nothing pulled, and
+/// the angles stayed at 93–106° until the budget stopped the run at 3 s.
+#[test]
+fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
+    let mut simulation = sessile(Some(40.0), Some(60.0), 0.2);
+    let o = run_to(&mut simulation, 6.0);
+    let (height, length) = cap_shape(60.0, o.area);
+    println!(
+        "cap of 40° drawn to 60°, t = 6 s: height {:+.2} %, wetted {:+.2} %, angles {:.2}° / {:.2}°",
+        100.0 * (o.height / height - 1.0),
+        100.0 * (o.wetted_length / length - 1.0),
+        o.contact_angle[0],
+        o.contact_angle[1]
+    );
+    assert!((o.height / height - 1.0).abs() < 0.04);
+    assert!((o.wetted_length / length - 1.0).abs() < 0.04);
+    for angle in o.contact_angle {
+        assert!((angle - 60.0).abs() < 4.0, "{:?}", o.contact_angle);
+    }
+
+    let mut simulation = sessile(None, Some(180.0), 0.5);
+    simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
+    let o = run_to(&mut simulation, 8.0);
+    let (_, chord_150) = cap_shape(150.0, o.area);
+    println!(
+        "square at 180°, t = 8 s: wetted {:.4} m (150° cap: {chord_150:.4} m), angles {:.2}° / {:.2}°",
+        o.wetted_length, o.contact_angle[0], o.contact_angle[1]
+    );
+    assert!(o.wetted_length < 0.7 * chord_150, "{}", o.wetted_length);
+    for angle in o.contact_angle {
+        assert!(angle > 160.0, "{:?}", o.contact_angle);
+    }
+}

@@ -21,9 +21,11 @@ use crate::math::{Real, Vector};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloorContact {
     /// Apparent contact angles (left, right), radians (NaN at an end whose
-    /// contour does not determine a circle).
+    /// contour does not determine a circle; π where its circle passes above
+    /// the floor).
     pub angles: (Real, Real),
-    /// Where the fitted circles meet the floor (left, right), m (NaN likewise).
+    /// Where the fitted circles meet the floor (left, right), m (NaN likewise;
+    /// below the centre of a circle that passes above it).
     pub feet: (Real, Real),
 }
 
@@ -64,7 +66,9 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         let h = floor - centre[1];
         let half_chord2 = radius * radius - h * h;
         if half_chord2 < 0.0 {
-            return None;
+            // The circle passes above the floor: at most a point of it
+            // touches, below the centre (θ = 180°).
+            return (centre[1] > floor).then_some((std::f64::consts::PI, centre[0]));
         }
         let half_chord = half_chord2.sqrt();
         let feet = [centre[0] - half_chord, centre[0] + half_chord];
@@ -155,6 +159,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_circle_above_the_floor_shows_180_degrees_and_no_wetted_length() {
+        // The contour of a circle 0.2 r above the floor with a piece of wetted
+        // floor under it (a non-wetting droplet's contour bridges that gap).
+        let at = |k: usize| {
+            let a = std::f64::consts::TAU * k as Real / 400.0;
+            Vector::from([0.5 + 0.1 * a.cos(), 0.12 + 0.1 * a.sin()])
+        };
+        let contour = Contour {
+            segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
+            wall_segments: vec![[Vector::from([0.49, 0.0]), Vector::from([0.51, 0.0])]],
+            ..Contour::default()
+        };
+        let c = floor_contact(&contour, 0.0, 0.002).expect("a contact");
+        assert_eq!(c.angles, (std::f64::consts::PI, std::f64::consts::PI));
+        assert!(c.wetted_length().abs() < 1e-9, "{}", c.wetted_length());
     }
 
     #[test]
