@@ -147,7 +147,14 @@ impl Region {
     /// Whether `x` lies inside the region's shape.
     pub fn contains(&self, x: &Vector) -> bool {
         if let Some(r) = &self.rectangle {
-            (0..DIM).all(|a| x[a] >= r.min[a] && x[a] <= r.max[a])
+            // Half-open, [min, max) on each axis (a point on an edge shared by
+            // two rectangles belongs to one of them; a lattice whose points
+            // fall on both edges gives the rectangle its width's worth of
+            // columns, not one more), with a tolerance of 1e-9 of the side.
+            (0..DIM).all(|a| {
+                let tolerance = 1e-9 * (r.max[a] - r.min[a]).abs();
+                x[a] >= r.min[a] - tolerance && x[a] < r.max[a] - tolerance
+            })
         } else if let Some(c) = &self.circle {
             c.contains(x)
         } else if let Some(p) = &self.polygon {
@@ -594,18 +601,10 @@ impl Scene {
         checked
     }
 
-    /// A fresh run of this scene at t = 0, after checking that every effect it
-    /// switches on is available in this build.
+    /// A fresh run of this scene at t = 0, after checking every value.
     pub fn try_build(&self) -> Result<Simulation, SceneError> {
         crate::variables::check_bounds(self)?;
         self.validate()?;
-        if self.effects.contact_angle {
-            return Err(error(
-                "effects.contact_angle",
-                "the dynamic contact angle is not available in this build of mpldd yet; \
-                 set effects.contact_angle = false to run the scene without it",
-            ));
-        }
         Ok(self.build())
     }
 
@@ -953,6 +952,28 @@ particle_spacing = {spacing}
                 closest > 0.45 * spacing,
                 "R = {radius}, δr = {spacing}: two points {:.3} δr apart",
                 closest / spacing
+            );
+        }
+    }
+
+    /// A rectangle whose edges fall on lattice points gets its width's worth
+    /// of columns: the sessile square (0.06 m) at δr 0.004 has 15 × 15
+    /// points of fluid 2 (with both edges inside it had 16 × 15, +6.7 % area),
+    /// and the square droplet (0.075 m) at δr 0.005 15 × 15 (was 16 × 16).
+    #[test]
+    fn a_rectangle_on_the_lattice_seeds_its_area() {
+        for (case, spacing, expected) in [
+            ("sessile_droplet", 0.004, 225),
+            ("square_droplet", 0.005, 225),
+            ("sessile_droplet", 0.002, 900),
+        ] {
+            let text = std::fs::read_to_string(format!("cases/{case}.toml")).unwrap();
+            let mut scene = Scene::from_toml(&text).unwrap();
+            scene.numerics.particle_spacing = Some(spacing);
+            assert_eq!(
+                scene.seed_points().count(DISPERSED),
+                expected,
+                "{case} at {spacing}"
             );
         }
     }

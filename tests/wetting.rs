@@ -154,12 +154,10 @@ fn surface_tension_alone_keeps_the_energy_of_a_droplet_on_a_wall() {
     assert!((o.area / area - 1.0).abs() < 0.01);
 }
 
-/// Wall adhesion: a cap at the model's angle stays at rest (60°, 120°), and a
-/// half disc spreads to the 60° cap of its area and draws back to the 120°
-/// one. μ₂ is raised (0.2 and 0.5 Pa·s, implicit) so that the oscillation
-/// decays within seconds; the equilibrium does not depend on it.
+/// Wall adhesion: a cap at the model's angle stays at rest (60°, 120°); the
+/// square's way to each angle's cap is `the_square_settles_on_the_cap_of_each_angle`.
 #[test]
-fn caps_settle_at_the_contact_angle() {
+fn caps_at_the_contact_angle_stay_at_rest() {
     for degrees in [60.0, 120.0] {
         let mut simulation = sessile(Some(degrees), Some(degrees), 0.1);
         let o = run_to(&mut simulation, 1.0);
@@ -170,29 +168,6 @@ fn caps_settle_at_the_contact_angle() {
         assert!(o.max_speed < 2e-3, "{}", o.max_speed);
         for angle in o.contact_angle {
             assert!((angle - degrees).abs() < 1.0, "{:?}", o.contact_angle);
-        }
-    }
-    for (degrees, viscosity, implicit, until) in [(60.0, 0.2, false, 4.0), (120.0, 0.5, true, 6.0)]
-    {
-        let mut simulation = sessile(Some(90.0), Some(degrees), viscosity);
-        if implicit {
-            simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
-        }
-        let o = run_to(&mut simulation, until);
-        let (height, length) = cap_shape(degrees, o.area);
-        println!(
-            "half disc with {degrees}°, t = {until} s: height {:.4} m ({:+.2} %), wetted {:.4} m ({:+.2} %), angles {:.2}° / {:.2}°",
-            o.height,
-            100.0 * (o.height / height - 1.0),
-            o.wetted_length,
-            100.0 * (o.wetted_length / length - 1.0),
-            o.contact_angle[0],
-            o.contact_angle[1]
-        );
-        assert!((o.height / height - 1.0).abs() < 0.04);
-        assert!((o.wetted_length / length - 1.0).abs() < 0.06);
-        for angle in o.contact_angle {
-            assert!((angle - degrees).abs() < 5.0, "{:?}", o.contact_angle);
         }
     }
 }
@@ -234,5 +209,46 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
     assert!(o.wetted_length < 0.7 * chord_150, "{}", o.wetted_length);
     for angle in o.contact_angle {
         assert!(angle > 160.0, "{:?}", o.contact_angle);
+    }
+}
+
+/// The angle sweep of cases.md case 3 at δr 0.004: the square (225 points,
+/// 0.0036 m²) settles on the circular cap of its area at every angle from 30°
+/// to 150° (180°: `lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle`).
+/// μ₂ is raised to 0.2 Pa·s (implicit) so that it comes to rest within 20 s;
+/// the equilibrium does not depend on μ₂ (with the case's 0.01 Pa·s the
+/// oscillation lasts minutes). Measured: height within 1.1 %, wetted length
+/// within 0.5 % but at 150° (−3.8 %: a third of a spacing on its 8.6 δr chord),
+/// angles within 1.1°.
+#[test]
+fn the_square_settles_on_the_cap_of_each_angle() {
+    for degrees in [30.0, 60.0, 90.0, 120.0, 150.0] {
+        let mut simulation = sessile(None, Some(degrees), 0.2);
+        simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
+        let area = simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004;
+        let o = run_to(&mut simulation, 20.0);
+        let (height, length) = cap_shape(degrees, area);
+        println!(
+            "square at {degrees}°, t = 20 s: height {:+.2} %, wetted {:+.2} %, angles {:.2}° / {:.2}°, kinetic energy {:.1e} J/m",
+            100.0 * (o.height / height - 1.0),
+            100.0 * (o.wetted_length / length - 1.0),
+            o.contact_angle[0],
+            o.contact_angle[1],
+            o.kinetic_energy
+        );
+        assert!(
+            (o.height / height - 1.0).abs() < 0.03,
+            "height {}",
+            o.height
+        );
+        let length_tolerance = if degrees > 140.0 { 0.06 } else { 0.03 };
+        assert!(
+            (o.wetted_length / length - 1.0).abs() < length_tolerance,
+            "wetted {}",
+            o.wetted_length
+        );
+        for angle in o.contact_angle {
+            assert!((angle - degrees).abs() < 2.5, "{:?}", o.contact_angle);
+        }
     }
 }

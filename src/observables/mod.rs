@@ -46,7 +46,8 @@ pub struct Observables {
     pub continuous_area: Real,
     /// Extent of fluid 2 along x, m (point extent plus one spacing).
     pub width: Real,
-    /// Extent of fluid 2 along y, m.
+    /// Extent of fluid 2 along y, m: for a droplet on the floor the contour's
+    /// highest point above it, otherwise the point extent plus one spacing.
     pub height: Real,
     /// Hysing's circularity: perimeter of the area-equivalent circle over the
     /// interface perimeter (1 for a disc).
@@ -103,6 +104,12 @@ impl Observables {
         o.contact_angle = floor.map_or([180.0; 2], |c| {
             [c.angles.0.to_degrees(), c.angles.1.to_degrees()]
         });
+        if let Some(height) = floor
+            .map(|c| c.height)
+            .filter(|h| h.is_finite() && *h > 0.0)
+        {
+            o.height = height;
+        }
         o.wetted_length = floor
             .map(|c| c.wetted_length())
             .filter(|l| l.is_finite() && *l > 0.0)

@@ -27,6 +27,8 @@ pub struct FloorContact {
     /// Where the fitted circles meet the floor (left, right), m (NaN likewise;
     /// below the centre of a circle that passes above it).
     pub feet: (Real, Real),
+    /// The droplet's extent above the floor: the contour's highest point, m.
+    pub height: Real,
 }
 
 impl FloorContact {
@@ -61,14 +63,15 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
             .collect();
         points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         points.dedup();
-        let (centre, radius) = fit_circle(&points)?;
+        let (centre, radius) = fit_circle_over(&points, middle)?;
         // Where the circle meets the floor, on the side of this contact point.
         let h = floor - centre[1];
         let half_chord2 = radius * radius - h * h;
         if half_chord2 < 0.0 {
-            // The circle passes above the floor: at most a point of it
-            // touches, below the centre (θ = 180°).
-            return (centre[1] > floor).then_some((std::f64::consts::PI, centre[0]));
+            // The circle passes above the floor, within the band the fit left
+            // out: it touches at most at a point, below its centre (θ = 180°).
+            let gap = centre[1] - radius - floor;
+            return (centre[1] > floor && gap <= skip).then_some((std::f64::consts::PI, centre[0]));
         }
         let half_chord = half_chord2.sqrt();
         let feet = [centre[0] - half_chord, centre[0] + half_chord];
@@ -91,34 +94,55 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         angle(left, 1.0).unwrap_or(nan),
         angle(right, -1.0).unwrap_or(nan),
     );
+    // The contour's top over the floor.
+    let height = contour
+        .segments
+        .iter()
+        .flat_map(|s| s.iter())
+        .map(|x| x[1])
+        .fold(Real::NAN, Real::max)
+        - floor;
     Some(FloorContact {
         angles: (l.0, r.0),
         feet: (l.1, r.1),
+        height,
     })
 }
 
-/// Pratt's circle fit ([`crate::math::pratt_circle`], equal weights, centred
-/// and scaled): centre and radius, or None for fewer than three points or
-/// points on a line.
-fn fit_circle(points: &[Vector]) -> Option<(Vector, Real)> {
-    if points.len() < 3 {
+/// The least-squares circle through `points` whose centre lies on the
+/// vertical x = `axis` ((x − axis)² + y² = 2 y y_c + R² − y_c², linear in y_c
+/// and R² − y_c²): centre and radius, or None for fewer than two points or
+/// points all at one height.
+fn fit_circle_over(points: &[Vector], axis: Real) -> Option<(Vector, Real)> {
+    if points.len() < 2 {
         return None;
     }
-    let mean = points.iter().fold(Vector::zeros(), |a, p| a + p) / points.len() as Real;
-    let scale = points
-        .iter()
-        .map(|p| (p - mean).norm())
-        .fold(0.0, Real::max)
-        .max(1e-300);
-    let samples: Vec<(Vector, Real)> = points.iter().map(|p| ((p - mean) / scale, 1.0)).collect();
-    let (a, centre) = crate::math::pratt_circle(&samples)?;
-    // |B|² − 4AD = 1 makes the radius 1/(2|A|); a line has A = 0.
-    (a.abs() > 1e-12).then(|| (mean + centre * scale, scale / (2.0 * a.abs())))
+    // Heights relative to their mean, for the conditioning.
+    let mean = points.iter().map(|p| p[1]).sum::<Real>() / points.len() as Real;
+    let (mut syy, mut sy, mut n, mut sby, mut sb) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for p in points {
+        let (x, y) = (p[0] - axis, p[1] - mean);
+        let b = x * x + y * y;
+        syy += 4.0 * y * y;
+        sy += 2.0 * y;
+        n += 1.0;
+        sby += 2.0 * y * b;
+        sb += b;
+    }
+    let det = syy * n - sy * sy;
+    if det.abs() <= 1e-300 || !det.is_finite() {
+        return None;
+    }
+    let yc = (sby * n - sy * sb) / det;
+    let c = (syy * sb - sy * sby) / det;
+    let r2 = c + yc * yc;
+    (r2 > 0.0 && r2.is_finite()).then(|| (Vector::from([axis, mean + yc]), r2.sqrt()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     /// A contour that is the arc of a circle of radius `r` centred at
     /// (0.5, yc) above the floor y = 0, with the floor between its feet wetted.
@@ -162,21 +186,64 @@ mod tests {
     }
 
     #[test]
-    fn a_circle_above_the_floor_shows_180_degrees_and_no_wetted_length() {
-        // The contour of a circle 0.2 r above the floor with a piece of wetted
-        // floor under it (a non-wetting droplet's contour bridges that gap).
-        let at = |k: usize| {
-            let a = std::f64::consts::TAU * k as Real / 400.0;
-            Vector::from([0.5 + 0.1 * a.cos(), 0.12 + 0.1 * a.sin()])
+    fn a_circle_just_above_the_floor_shows_180_degrees_and_no_wetted_length() {
+        // The contour of a circle of radius 0.1 whose lowest point is `gap`
+        // above the floor, with a piece of wetted floor under it (a
+        // non-wetting droplet's contour bridges that gap).
+        let contour = |gap: Real| {
+            let at = |k: usize| {
+                let a = std::f64::consts::TAU * k as Real / 400.0;
+                Vector::from([0.5 + 0.1 * a.cos(), 0.1 + gap + 0.1 * a.sin()])
+            };
+            Contour {
+                segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
+                wall_segments: vec![[Vector::from([0.49, 0.0]), Vector::from([0.51, 0.0])]],
+                ..Contour::default()
+            }
         };
-        let contour = Contour {
-            segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
-            wall_segments: vec![[Vector::from([0.49, 0.0]), Vector::from([0.51, 0.0])]],
-            ..Contour::default()
-        };
-        let c = floor_contact(&contour, 0.0, 0.002).expect("a contact");
+        // Within the band the fit leaves out (0.002): touching.
+        let c = floor_contact(&contour(0.001), 0.0, 0.002).expect("a contact");
         assert_eq!(c.angles, (std::f64::consts::PI, std::f64::consts::PI));
         assert!(c.wetted_length().abs() < 1e-9, "{}", c.wetted_length());
+        // Well above it the circle says nothing about the wetted piece.
+        let c = floor_contact(&contour(0.02), 0.0, 0.002).expect("a contact");
+        assert!(c.angles.0.is_nan() && c.angles.1.is_nan(), "{:?}", c.angles);
+    }
+
+    #[test]
+    fn a_rippled_cap_shows_its_angle() {
+        // A 60° cap of radius 0.08 whose contour ripples by ±0.0008 (a fifth
+        // of a spacing at δr 0.004, as a relaxed droplet's does). A circle
+        // fitted freely over each half moved its centre sideways with the
+        // ripple: 54.7–63.4° here (and 57° on a droplet at rest whose points
+        // lie on a 60° cap); centred over the wetted base it stays within 1.2°.
+        let (r, theta) = (0.08, 60.0_f64.to_radians());
+        for waves in [8.0, 12.0, 16.0] {
+            for phase in [0.0, 1.0, 2.0] {
+                let at = |k: usize| {
+                    let a = FRAC_PI_2 - theta + 2.0 * theta * k as Real / 400.0;
+                    let radius = r + 0.0008 * (waves * a + phase).sin();
+                    Vector::from([0.5 + radius * a.cos(), -r * theta.cos() + radius * a.sin()])
+                };
+                let half = r * theta.sin();
+                let contour = Contour {
+                    segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
+                    wall_segments: vec![[
+                        Vector::from([0.5 - half, 0.0]),
+                        Vector::from([0.5 + half, 0.0]),
+                    ]],
+                    ..Contour::default()
+                };
+                let c = floor_contact(&contour, 0.0, 0.008).expect("a contact");
+                for angle in [c.angles.0, c.angles.1] {
+                    assert!(
+                        (angle.to_degrees() - 60.0).abs() < 1.2,
+                        "{:.2}° ({waves} waves, phase {phase})",
+                        angle.to_degrees()
+                    );
+                }
+            }
+        }
     }
 
     #[test]
@@ -214,7 +281,8 @@ mod tests {
     #[test]
     fn caps_of_points_show_their_angle_within_a_few_degrees() {
         // A cap of the sessile case's area (0.06² m²) at δr = 0.002, on the
-        // lattice (measured: within 1.9° from 30° to 150°).
+        // lattice (measured: within 0.51° from 30° to 150°; 1.9° with the
+        // circles' centres free).
         let spacing = 0.002;
         for degrees in [30.0_f64, 60.0, 90.0, 120.0, 150.0] {
             let theta = degrees.to_radians();
@@ -231,7 +299,7 @@ mod tests {
             );
             for measured in [left, right] {
                 assert!(
-                    (measured.to_degrees() - degrees).abs() < 2.5,
+                    (measured.to_degrees() - degrees).abs() < 1.0,
                     "{:.2}° for a cap of {degrees}°",
                     measured.to_degrees()
                 );

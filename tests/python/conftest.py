@@ -20,10 +20,6 @@ SCENES = sorted(p.stem for p in (ROOT / "cases").glob("*.toml"))
 CONTRACT_SCENES = ["rising_bubble", "square_droplet", "sessile_droplet",
                    "droplet_spreading", "static_droplet"]
 
-# Effects a scene may switch on that this build does not provide yet: the
-# unit refuses them at fmi2ExitInitializationMode, so runs switch them off.
-UNAVAILABLE = ["effects.contact_angle"]
-
 # A spacing per scene at which a short run takes well under a second.
 COARSE = {
     "rising_bubble": 0.05,
@@ -44,12 +40,8 @@ def fmu_path(scene: str) -> str:
 
 
 def runnable(scene: str, coarse: bool = True) -> dict:
-    """Start values that run `scene` in this build (and coarse, if asked)."""
-    names = {v.name for v in read_model_description(fmu_path(scene)).modelVariables}
-    values = {switch: False for switch in UNAVAILABLE if switch in names}
-    if coarse:
-        values["numerics.particle_spacing"] = COARSE[scene]
-    return values
+    """Start values that run `scene` coarse (if asked)."""
+    return {"numerics.particle_spacing": COARSE[scene]} if coarse else {}
 
 
 _extracted = {}

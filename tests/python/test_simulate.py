@@ -21,14 +21,22 @@ def test_runs_each_scene_with_its_defaults(scene):
     assert result["solver.steps"][-1] > 0
 
 
-@pytest.mark.parametrize("scene", ["sessile_droplet", "droplet_spreading"])
-def test_a_scene_with_an_unavailable_effect_is_refused_with_its_name(scene):
-    messages = []
-    with pytest.raises(Exception):
-        simulate_fmu(fmu_path(scene), stop_time=0.05,
-                     logger=lambda *args: messages.append(args[-1]))
-    text = "\n".join(str(m) for m in messages)
-    assert "effects.contact_angle" in text, text
+def test_the_contact_angle_sets_how_far_the_sessile_droplet_spreads():
+    """Through the unit's parameters: the square spreads further at 60° than at
+    120°, and the angles measured from its shape fall on either side of 90°
+    (coarse, 7 points across; μ₂ raised so that it settles within seconds)."""
+    final = {}
+    for angle in (60.0, 120.0):
+        result = simulate_fmu(
+            fmu_path("sessile_droplet"), stop_time=3.0, output_interval=0.5,
+            start_values={**runnable("sessile_droplet"), "fluid2.viscosity": 0.2,
+                          "contact_angle.advancing": angle, "contact_angle.receding": angle})
+        final[angle] = result[-1]
+    wetted = {a: r["fluid2.wetted_length"] for a, r in final.items()}
+    assert wetted[60.0] > 1.4 * wetted[120.0], wetted
+    for side in ("left", "right"):
+        name = f"fluid2.contact_angle_{side}"
+        assert final[60.0][name] < 80.0 and final[120.0][name] > 100.0, (name, final)
 
 
 def test_stop_time_that_is_not_a_multiple_of_the_step():
