@@ -1,4 +1,4 @@
-"""Validation of the surface-tension cases through their FMUs (fmpy.simulate_fmu),
+"""Validation of the surface-tension and contact-angle cases through their FMUs (fmpy.simulate_fmu),
 each at two or three resolutions, against the references of cases.md. Writes
 docs/validation.md and PNG plots under docs/validation/.
 
@@ -348,6 +348,76 @@ def square_droplet(spacings, boxes=(0.3,)):
     return rows
 
 
+SESSILE_ANGLES = (30.0, 60.0, 90.0, 120.0, 150.0, 180.0)
+
+
+def cap(theta_degrees, area=0.0036):
+    """Radius, height and wetted length of the circular cap of `area` (m²)."""
+    theta = math.radians(theta_degrees)
+    radius = math.sqrt(area / (theta - math.sin(theta) * math.cos(theta)))
+    return radius, radius * (1 - math.cos(theta)), 2 * radius * math.sin(theta)
+
+
+def sessile_sweep(spacings, stop=20.0):
+    """cases.md, case 3: the square (0.06² m², 0.06/δr points a side) relaxes
+    to the cap of each angle; μ₂ raised to 0.2 Pa·s with implicit viscosity so
+    that it comes to rest within `stop` (the equilibrium does not depend on
+    μ₂). Returns the table's rows; plots the last resolution's shapes on the
+    analytic caps."""
+    rows, shapes = [], {}
+    for dr in spacings:
+        for angle in SESSILE_ANGLES:
+            # At 180° the droplet rocks on its shrinking base for longer.
+            viscosity = 0.5 if angle == 180.0 else 0.2
+            values = {"numerics.particle_spacing": dr, "fluid2.viscosity": viscosity,
+                      "numerics.viscosity": "implicit",
+                      "contact_angle.advancing": angle, "contact_angle.receding": angle}
+            vtk = tempfile.mkdtemp(prefix="mpldd-sessile-")
+            result, wall, why = run_to_end("sessile_droplet", stop, 0.5, dict(values, **{
+                "output.vtk_dir": vtk, "output.vtk_interval": stop}))
+            label = f"| {dr:g} | {angle:g}° |"
+            if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
+                reason = why if isinstance(why, str) else "stopped"
+                rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | {reason} |")
+                shutil.rmtree(vtk, ignore_errors=True)
+                continue
+            _, height, length = cap(angle)
+            last = {name: result[name][-1] for name in result.dtype.names}
+            h_error = 100 * (last["fluid2.height"] / height - 1)
+            l_text = (f"{last['fluid2.wetted_length'] * 1000:.1f} mm" if length < 1e-9
+                      else f"{100 * (last['fluid2.wetted_length'] / length - 1):+.2f} %")
+            rows.append(f"{label} {int(last['solver.points'])} | {int(last['solver.steps'])} | {wall:.1f} | "
+                        f"{rate(result, wall):.2e} | {h_error:+.2f} % | {l_text} | "
+                        f"{last['fluid2.contact_angle_left']:.1f}° / {last['fluid2.contact_angle_right']:.1f}° | "
+                        f"{last['kinetic_energy']:.1e} | {'μ₂ = 0.5 Pa·s' if viscosity != 0.2 else ''} |")
+            if dr == spacings[-1]:
+                shapes[angle] = (*last_points(vtk), last["fluid2.centroid_x"])
+            shutil.rmtree(vtk, ignore_errors=True)
+    fig, axes = plt.subplots(2, 3, figsize=(10, 4.6))
+    for ax, angle in zip(axes.flat, SESSILE_ANGLES):
+        middle = 0.2
+        if angle in shapes:
+            points, phase, middle = shapes[angle]
+            drop = points[phase == 2]
+            ax.scatter(drop[:, 0], drop[:, 1], s=2, color="tab:blue")
+        radius, height, _ = cap(angle)
+        centre = height - radius
+        t = np.linspace(0, 2 * np.pi, 400)
+        x, y = middle + radius * np.cos(t), centre + radius * np.sin(t)
+        ax.plot(x[y >= 0], y[y >= 0], "k-", lw=1)
+        ax.axhline(0, color="0.5", lw=0.8)
+        ax.set_xlim(0.07, 0.33)
+        ax.set_ylim(-0.005, 0.08)
+        ax.set_aspect("equal")
+        ax.set_title(f"θ = {angle:g}°", fontsize=9)
+        ax.tick_params(labelsize=7)
+    fig.suptitle(f"Sessile droplet at t = {stop:g} s (δr = {spacings[-1]:g}): points of fluid 2 on the cap of equal area under their centroid")
+    fig.tight_layout()
+    fig.savefig(PLOTS / "sessile_shapes.png", dpi=100)
+    plt.close(fig)
+    return rows
+
+
 def hard_cases():
     """cases.md, "Stability under hard cases": each completes with the
     invariants or is stopped by the unit with the reason logged."""
@@ -433,6 +503,9 @@ def cost_plot(hysing_runs):
 
 def main():
     PLOTS.mkdir(parents=True, exist_ok=True)
+    if "--only-sessile" in sys.argv:
+        print("\n".join(sessile_sweep([0.004] if QUICK else [0.004, 0.003])))
+        return
     if "--only-square" in sys.argv:
         # A look at the square droplet alone (prints its table; writes its plot).
         print("\n".join(square_droplet([0.00375, 0.0025, 0.00175])))
@@ -446,12 +519,13 @@ def main():
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
     sq = square_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175], () if QUICK else (0.3,))
     mode_rows, mode_t4 = mode_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175])
+    sessile = sessile_sweep([0.004] if QUICK else [0.004, 0.003])
     g = guesses()
     hard = [] if QUICK else hard_cases()
     cost_plot(h1_runs)
     total = time.perf_counter() - started
     header = "| δr | points | steps | wall [s] | point-steps/s | y_c(3) | v_max | c_min | mean rel. error y_c / v_c |\n|---|---|---|---|---|---|---|---|---|"
-    page = f"""# Validation: surface tension
+    page = f"""# Validation: surface tension and the contact angle
 
 Written by `make validate` (`scripts/validate.py`): each case runs through its
 FMU with `fmpy.simulate_fmu` on this 2-core machine; wall times include the
@@ -534,6 +608,26 @@ n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per period).
 | δr | points | steps | wall [s] | point-steps/s | period | amplitudes [mm] | decay over the run | area change |
 |---|---|---|---|---|---|---|---|---|
 {chr(10).join(mode_rows)}
+
+## Sessile droplet, the static contact angle (cases.md, case 3; target: height and wetted length within 3 % of the cap of equal area, angles within 3°)
+
+The ethanol square (0.06 × 0.06 m, 0.0036 m²) on the floor relaxes to the cap
+of each angle (θ_mda = θ_mdr = θ_s). μ₂ is raised from the case's 0.01 to
+0.2 Pa·s (0.5 at 180°; implicit viscosity) so that the droplet comes to rest within the
+20 s run: the equilibrium does not depend on μ₂, and with the case's value
+the frictionless contact line oscillates for minutes (docs/method.md). Errors
+against the cap of the square's area at t = 20 s; the angles are measured from
+the interface contour (a circle over each half, centred over the wetted floor),
+not taken from the model. At 180° the cap has no wetted length: the column
+gives the measured one; a non-wetting droplet also rolls at the slightest
+push (nothing holds it in place on a flat wall), so it may end away from the
+box's middle.
+
+| δr | θ_s | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | kinetic energy [J/m] | note |
+|---|---|---|---|---|---|---|---|---|---|---|
+{chr(10).join(sessile)}
+
+![sessile shapes](validation/sessile_shapes.png)
 
 ## Hard cases (cases.md, "Stability under hard cases")
 
