@@ -64,9 +64,9 @@ pub fn dynamic_angle(model: &ContactAngle, advance_speed: Real) -> Real {
 
 /// How far towards its geometric limit the curvature fit's continuation may
 /// turn from the current angle θ_curr. The interface mirrored through the
-/// line along the normal of θ_m leaves the contact point at 2θ_m − θ_curr
-/// past the straight continuation: beyond the wall only while θ_m lies
-/// between θ_curr/2 and (θ_curr + π)/2. At the limit the image runs along
+/// line along the normal of θ_m leaves the contact point turned by
+/// 2(θ_m − θ_curr) from its straight continuation: beyond the wall only while
+/// θ_m lies between θ_curr/2 and (θ_curr + π)/2. At the limit the image runs along
 /// the wall; further (θ_d = 180° against a line at 90°: a cusp back along
 /// the interface) the fit reads no bend at all. θ_m is θ_d kept within this
 /// fraction of the limits.
@@ -285,6 +285,17 @@ impl TripleLine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_mirror_angle_stays_within_reach_of_the_current_one() {
+        use std::f64::consts::PI;
+        // Within reach: θ_d itself.
+        assert_eq!(mirror_angle(1.2, 1.0), 1.2);
+        // 180° against a line at 90°: 0.9 of the way to 135°.
+        assert!((mirror_angle(PI, FRAC_PI_2) - (FRAC_PI_2 + 0.9 * PI / 4.0)).abs() < 1e-12);
+        // 30° against 90°: 0.9 of the way to 45°.
+        assert!((mirror_angle(PI / 6.0, FRAC_PI_2) - (FRAC_PI_2 - 0.9 * PI / 4.0)).abs() < 1e-12);
+    }
 
     #[test]
     fn equal_angles_give_that_angle() {
