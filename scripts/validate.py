@@ -19,6 +19,8 @@ import matplotlib
 import numpy as np
 from fmpy import simulate_fmu
 
+from young_laplace import cap_radius
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -354,7 +356,7 @@ SESSILE_ANGLES = (30.0, 60.0, 90.0, 120.0, 150.0, 180.0)
 def cap(theta_degrees, area=0.0036):
     """Radius, height and wetted length of the circular cap of `area` (m²)."""
     theta = math.radians(theta_degrees)
-    radius = math.sqrt(area / (theta - math.sin(theta) * math.cos(theta)))
+    radius = cap_radius(area, theta)
     return radius, radius * (1 - math.cos(theta)), 2 * radius * math.sin(theta)
 
 

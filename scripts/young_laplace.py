@@ -59,6 +59,12 @@ def _profile(b, theta, bond_per_length2, scale):
     return x, z, area, solution.y[0], solution.y[1]
 
 
+def cap_radius(area, theta):
+    """Radius of the circular cap of `area` (m²) and contact angle `theta`
+    (rad): A = R²(θ − sin θ cos θ), the drop without gravity."""
+    return math.sqrt(area / (theta - math.sin(theta) * math.cos(theta)))
+
+
 def sessile_drop(area, theta_degrees, sigma, delta_rho, g):
     """The 2D drop of `area` (m², per unit depth) with contact angle
     `theta_degrees` on a horizontal wall, surface tension `sigma`, density
@@ -67,7 +73,7 @@ def sessile_drop(area, theta_degrees, sigma, delta_rho, g):
     if not 0.0 < theta <= math.pi:
         raise ValueError(f"theta_degrees must lie in (0, 180], got {theta_degrees}")
     # Lengths in units of the cap radius of that area without gravity.
-    scale = math.sqrt(area / (theta - math.sin(theta) * math.cos(theta)))
+    scale = cap_radius(area, theta)
     bond = delta_rho * g * scale * scale / sigma
 
     def area_error(log_b):

@@ -103,30 +103,13 @@ pub fn shift(
             }
         }
         let mut d = -coefficient * radius * radius * gradient / lattice_weight_sum;
-        // No motion along the interface normal: remove the components along an
-        // orthonormal basis of the constraint directions.
-        let mut basis: [Vector; DIM] = [Vector::zeros(); DIM];
-        let mut rank = 0;
-        let constrain = |direction: Vector, basis: &mut [Vector; DIM], rank: &mut usize| {
-            if *rank == DIM {
-                return;
-            }
-            let mut v = direction;
-            for b in basis.iter().take(*rank) {
-                v -= v.dot(b) * b;
-            }
-            let len = v.norm();
-            if len > 1e-6 {
-                basis[*rank] = v / len;
-                *rank += 1;
-            }
-        };
         // Towards the interface: the direction of the interface normal (or of
         // the nearest point of the other fluid), pointing to the other fluid.
-        let mut towards = None;
-        if interface_near {
+        // No motion along it; a point next to the other fluid with neither
+        // does not move.
+        let towards = interface_near.then(|| {
             let normal = interface.normal[i];
-            let direction = if normal.norm_squared() > 0.0 {
+            if normal.norm_squared() > 0.0 {
                 if phase[i] == DISPERSED {
                     -normal
                 } else {
@@ -136,23 +119,18 @@ pub fn shift(
                 nearest_other.1 / nearest_other.0
             } else {
                 Vector::zeros()
-            };
-            if direction.norm_squared() > 0.0 {
-                constrain(direction, &mut basis, &mut rank);
-                towards = Some(direction);
-            } else {
-                rank = DIM;
             }
+        });
+        let free = d;
+        match towards {
+            Some(direction) if direction.norm_squared() == 0.0 => d = Vector::zeros(),
+            Some(direction) if direction.norm() > 1e-6 => {
+                let unit = direction / direction.norm();
+                d -= d.dot(&unit) * unit;
+            }
+            _ => {}
         }
         let walls = &boundary[crate::walls::boundary_of(boundary, i)];
-        let free = d;
-        if rank == DIM {
-            d = Vector::zeros();
-        } else {
-            for b in basis.iter().take(rank) {
-                d -= d.dot(b) * b;
-            }
-        }
         // Where the other fluid has drawn back (its nearest point further than
         // GAP·δr: a gap opened between the fluids), the point may move towards
         // it by up to half the excess: otherwise nothing fills a gap normal to

@@ -216,14 +216,19 @@ pub(crate) fn fit_circle(
     let mut images = Vec::new();
     for m in mirrors {
         for &(_, q) in &points {
-            let image = q - 2.0 * (q + position - m.point).dot(&m.normal) * m.normal;
+            // Relative to the contact point.
+            let from_contact = q + position - m.point;
+            let image = q - 2.0 * from_contact.dot(&m.normal) * m.normal;
             let height = (image + position - m.point).dot(&m.wall_normal);
             if height < 0.0 {
                 images.push((u32::MAX, image));
-            } else if (q + position - m.point).dot(&m.wall_normal) > 0.0 {
-                // An image on the fluid's side (the interface more than 45°
-                // off the mirror's angle): folded back through the wall, it
-                // still bends the continuation the way the angle pulls.
+            } else if from_contact.dot(&m.wall_normal) > 0.0 {
+                // An image on the fluid's side (where the interface bends
+                // away from its direction at the contact point; the mirror
+                // itself is kept so that that direction's image lies beyond
+                // the wall, contact_angle::mirror_angle): folded back through
+                // the wall, it still bends the continuation the way the angle
+                // pulls.
                 images.push((u32::MAX, image - 2.0 * height * m.wall_normal));
             }
         }

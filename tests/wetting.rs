@@ -13,7 +13,7 @@ use mpldd::scene::{Circle, Scene};
 /// floor is not seeded).
 fn cap(degrees: f64) -> (Scene, f64) {
     let theta = degrees.to_radians();
-    let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
+    let radius = cap_radius(degrees, 0.0036);
     let mut scene = common::case("sessile_droplet");
     let droplet = &mut scene.regions[1];
     droplet.rectangle = None;
@@ -128,10 +128,15 @@ fn run_to(simulation: &mut mpldd::simulation::Simulation, time: f64) -> Observab
     Observables::measure(simulation)
 }
 
+/// Radius of the circular cap of angle `degrees` and `area`: A = R²(θ − sinθ cosθ).
+fn cap_radius(degrees: f64, area: f64) -> f64 {
+    let theta = degrees.to_radians();
+    (area / (theta - theta.sin() * theta.cos())).sqrt()
+}
+
 /// Height and wetted length of the circular cap of angle `degrees` and `area`.
 fn cap_shape(degrees: f64, area: f64) -> (f64, f64) {
-    let theta = degrees.to_radians();
-    let radius = (area / (theta - theta.sin() * theta.cos())).sqrt();
+    let (theta, radius) = (degrees.to_radians(), cap_radius(degrees, area));
     (radius * (1.0 - theta.cos()), 2.0 * radius * theta.sin())
 }
 

@@ -151,9 +151,22 @@ mod tests {
         // From the right foot counter-clockwise over the top to the left foot.
         let start = (-yc).atan2(half);
         let end = std::f64::consts::PI - start;
+        polar_contour(start, end, pieces, |_| r, yc, half)
+    }
+
+    /// The contour r(a)·(cos a, sin a) + (0.5, yc) for a from `start` to
+    /// `end` in `pieces`, with the floor wetted within `half` of x = 0.5.
+    fn polar_contour(
+        start: Real,
+        end: Real,
+        pieces: usize,
+        r: impl Fn(Real) -> Real,
+        yc: Real,
+        half: Real,
+    ) -> Contour {
         let at = |k: usize| {
             let a = start + (end - start) * k as Real / pieces as Real;
-            Vector::from([0.5 + r * a.cos(), yc + r * a.sin()])
+            Vector::from([0.5 + r(a) * a.cos(), yc + r(a) * a.sin()])
         };
         Contour {
             segments: (0..pieces).map(|k| [at(k), at(k + 1)]).collect(),
@@ -190,17 +203,8 @@ mod tests {
         // The contour of a circle of radius 0.1 whose lowest point is `gap`
         // above the floor, with a piece of wetted floor under it (a
         // non-wetting droplet's contour bridges that gap).
-        let contour = |gap: Real| {
-            let at = |k: usize| {
-                let a = std::f64::consts::TAU * k as Real / 400.0;
-                Vector::from([0.5 + 0.1 * a.cos(), 0.1 + gap + 0.1 * a.sin()])
-            };
-            Contour {
-                segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
-                wall_segments: vec![[Vector::from([0.49, 0.0]), Vector::from([0.51, 0.0])]],
-                ..Contour::default()
-            }
-        };
+        let contour =
+            |gap: Real| polar_contour(0.0, std::f64::consts::TAU, 400, |_| 0.1, 0.1 + gap, 0.01);
         // Within the band the fit leaves out (0.002): touching.
         let c = floor_contact(&contour(0.001), 0.0, 0.002).expect("a contact");
         assert_eq!(c.angles, (std::f64::consts::PI, std::f64::consts::PI));
@@ -220,20 +224,14 @@ mod tests {
         let (r, theta) = (0.08, 60.0_f64.to_radians());
         for waves in [8.0, 12.0, 16.0] {
             for phase in [0.0, 1.0, 2.0] {
-                let at = |k: usize| {
-                    let a = FRAC_PI_2 - theta + 2.0 * theta * k as Real / 400.0;
-                    let radius = r + 0.0008 * (waves * a + phase).sin();
-                    Vector::from([0.5 + radius * a.cos(), -r * theta.cos() + radius * a.sin()])
-                };
-                let half = r * theta.sin();
-                let contour = Contour {
-                    segments: (0..400).map(|k| [at(k), at(k + 1)]).collect(),
-                    wall_segments: vec![[
-                        Vector::from([0.5 - half, 0.0]),
-                        Vector::from([0.5 + half, 0.0]),
-                    ]],
-                    ..Contour::default()
-                };
+                let contour = polar_contour(
+                    FRAC_PI_2 - theta,
+                    FRAC_PI_2 + theta,
+                    400,
+                    |a| r + 0.0008 * (waves * a + phase).sin(),
+                    -r * theta.cos(),
+                    r * theta.sin(),
+                );
                 let c = floor_contact(&contour, 0.0, 0.008).expect("a contact");
                 for angle in [c.angles.0, c.angles.1] {
                     assert!(
