@@ -89,6 +89,11 @@ pub struct TriplePoint {
     pub advance: Vector,
     /// θ_curr, rad.
     pub current: Real,
+    /// The fluid's velocity along `advance`, m/s.
+    pub speed: Real,
+    /// The speed of its end of the contact line along `advance`, m/s (see
+    /// [`ContactLines`]): the u_tan·n_tan of Eq. 13.
+    pub line_speed: Real,
     /// θ_d, rad.
     pub dynamic: Real,
     /// Where the interface meets the wall (the fitted circle's contact point), m.
@@ -114,6 +119,127 @@ impl TriplePoint {
     }
 }
 
+/// The time over which the contact line's speed is averaged, in capillary
+/// periods of one spacing, √(ρ̄δr³/σ). The fluid's velocity at the triple
+/// points carries the grid-scale capillary ripple at about that period
+/// (±3 mm/s at the sessile droplet's δr = 4 mm, against a line creeping at
+/// 1–2 mm/s); averaged over a few of them the line's own motion remains.
+pub const LINE_SPEED_PERIODS: Real = 4.0;
+
+/// One end of the contact line (in 2D a contact point), followed from step to
+/// step.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LineEnd {
+    /// The normal of the wall it lies on.
+    pub wall_normal: Vector,
+    /// The mean contact point of its triple points, m.
+    pub position: Vector,
+    /// Its unit wall tangent out of fluid 2.
+    pub advance: Vector,
+    /// Its speed along `advance`, m/s: the mean fluid velocity of its triple
+    /// points along the wall, averaged over time.
+    pub speed: Real,
+}
+
+/// The contact line's ends and when they were last seen: run state (it goes
+/// into the FMU's snapshot), since Eq. 13's speed is the line's, averaged
+/// over time.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ContactLines {
+    /// The ends as last seen.
+    pub ends: Vec<LineEnd>,
+    /// When, s.
+    pub time: Real,
+}
+
+impl ContactLines {
+    /// Groups `points` into the line's ends (the same wall, contact points
+    /// within `radius` of the group's first), carries each end's speed over
+    /// from the nearest end of the last update within `2·radius` on the same wall
+    /// (a new end starts at rest), moves it towards the mean speed of its
+    /// points by the weight 1 − exp(−Δt/`filter_time`), and gives each point
+    /// its end's speed.
+    pub fn track(
+        &mut self,
+        points: &mut [TriplePoint],
+        time: Real,
+        filter_time: Real,
+        radius: Real,
+    ) {
+        let same_wall = |a: &Vector, b: &Vector| (a - b).norm_squared() < 1e-12;
+        struct Group {
+            first: Vector,
+            wall_normal: Vector,
+            contact: Vector,
+            advance: Vector,
+            speed: Real,
+            count: usize,
+        }
+        let mut groups: Vec<Group> = Vec::new();
+        let mut group_of = Vec::with_capacity(points.len());
+        for p in points.iter() {
+            let found = groups.iter().position(|g| {
+                same_wall(&g.wall_normal, &p.wall_normal)
+                    && (g.first - p.contact).norm_squared() < radius * radius
+            });
+            let k = found.unwrap_or_else(|| {
+                groups.push(Group {
+                    first: p.contact,
+                    wall_normal: p.wall_normal,
+                    contact: Vector::zeros(),
+                    advance: Vector::zeros(),
+                    speed: 0.0,
+                    count: 0,
+                });
+                groups.len() - 1
+            });
+            let g = &mut groups[k];
+            g.contact += p.contact;
+            g.advance += p.advance;
+            g.speed += p.speed;
+            g.count += 1;
+            group_of.push(k);
+        }
+        let weight = if filter_time > 0.0 {
+            1.0 - (-(time - self.time).max(0.0) / filter_time).exp()
+        } else {
+            1.0
+        };
+        let ends: Vec<LineEnd> = groups
+            .iter()
+            .map(|g| {
+                let count = g.count as Real;
+                let position = g.contact / count;
+                let advance = g.advance.try_normalize(1e-12).unwrap_or(g.advance);
+                let sample = g.speed / count;
+                let before = self
+                    .ends
+                    .iter()
+                    .filter(|e| same_wall(&e.wall_normal, &g.wall_normal))
+                    .filter(|e| e.advance.dot(&advance) > 0.0)
+                    .map(|e| ((e.position - position).norm_squared(), e.speed))
+                    .filter(|(d, _)| *d < 4.0 * radius * radius)
+                    .min_by(|a, b| a.0.total_cmp(&b.0));
+                let speed = match before {
+                    Some((_, speed)) => speed + weight * (sample - speed),
+                    None => 0.0,
+                };
+                LineEnd {
+                    wall_normal: g.wall_normal,
+                    position,
+                    advance,
+                    speed,
+                }
+            })
+            .collect();
+        for (p, &k) in points.iter_mut().zip(&group_of) {
+            p.line_speed = ends[k].speed;
+        }
+        self.ends = ends;
+        self.time = time;
+    }
+}
+
 /// The triple line of one step.
 #[derive(Clone, Debug, Default)]
 pub struct TripleLine {
@@ -131,11 +257,15 @@ fn nearest_wall(boundary: &[BoundaryPoint], i: usize) -> Option<&BoundaryPoint> 
 }
 
 impl TripleLine {
-    /// Finds the triple line and its angles for the current interface.
+    /// Finds the triple line and its angles for the current interface at
+    /// `time`; with the model, the line's ends in `lines` follow it.
     #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
         model: Option<&ContactAngle>,
+        lines: &mut ContactLines,
+        time: Real,
+        filter_time: Real,
         geometry: &InterfaceGeometry,
         operators: &Operators,
         neighbours: &Neighbours,
@@ -194,24 +324,29 @@ impl TripleLine {
                     return None;
                 }
                 let advance = along / length;
-                let current = (-n_wall.dot(&normal)).clamp(-1.0, 1.0).acos();
-                let speed = cloud.velocity[i].dot(&advance);
-                let dynamic = model.map_or(FRAC_PI_2, |m| dynamic_angle(m, speed));
                 Some(TriplePoint {
                     index: i as u32,
                     advance,
-                    current,
-                    dynamic,
+                    current: (-n_wall.dot(&normal)).clamp(-1.0, 1.0).acos(),
+                    speed: cloud.velocity[i].dot(&advance),
+                    line_speed: 0.0,
+                    dynamic: FRAC_PI_2,
                     contact: cloud.position[i] + hit,
                     wall_normal: n_wall,
-                    wall_angle: match model.map(|m| m.model) {
-                        Some(ContactAngleModel::Adhesion) => mirror_angle(dynamic, current),
-                        _ => FRAC_PI_2,
-                    },
+                    wall_angle: FRAC_PI_2,
                 })
             })
             .collect();
         self.points = found;
+        if let Some(model) = model {
+            lines.track(&mut self.points, time, filter_time, radius);
+            for p in &mut self.points {
+                p.dynamic = dynamic_angle(model, p.line_speed);
+                if model.model == ContactAngleModel::Adhesion {
+                    p.wall_angle = mirror_angle(p.dynamic, p.current);
+                }
+            }
+        }
     }
 
     /// The mirrors through which the curvature fit at `x` continues the

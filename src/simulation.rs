@@ -257,6 +257,8 @@ pub struct Simulation {
     input_work: Real,
     /// The fluids' mean number densities at the first step (volume.rs).
     volume_reference: Option<crate::volume::Reference>,
+    /// The contact line's ends and their speeds (scenes with the contact angle model).
+    contact_lines: crate::contact_angle::ContactLines,
 }
 
 /// What a run needs to continue exactly where it was: the points, the clock
@@ -277,6 +279,8 @@ pub struct RunState {
     pub input_work: Real,
     /// The fluids' mean number densities that the volume correction keeps.
     pub volume_reference: Option<crate::volume::Reference>,
+    /// The contact line's ends and their speeds.
+    pub contact_lines: crate::contact_angle::ContactLines,
 }
 
 /// The run's own worker threads. Dropping it ends them and waits until each
@@ -354,6 +358,7 @@ impl Simulation {
             energy_budget: None,
             input_work: 0.0,
             volume_reference: None,
+            contact_lines: Default::default(),
         }
     }
 
@@ -380,6 +385,7 @@ impl Simulation {
             body_acceleration: self.physics.body_acceleration,
             input_work: self.input_work,
             volume_reference: self.volume_reference,
+            contact_lines: self.contact_lines.clone(),
         }
     }
 
@@ -397,6 +403,7 @@ impl Simulation {
         self.physics.body_acceleration = state.body_acceleration;
         self.input_work = state.input_work;
         self.volume_reference = state.volume_reference;
+        self.contact_lines = state.contact_lines;
     }
 
     /// Support radius r_s, m.
@@ -535,8 +542,16 @@ impl Simulation {
         if !wetting {
             w.triple_line.points.clear();
         } else {
+            // Eq. 13's line speed is averaged over a few capillary periods of a spacing.
+            let filter_time = contact_angle.map_or(0.0, |m| {
+                crate::contact_angle::LINE_SPEED_PERIODS
+                    * (self.physics.mean_density() * spacing.powi(3) / m.sigma).sqrt()
+            });
             w.triple_line.update(
                 contact_angle.as_ref(),
+                &mut self.contact_lines,
+                start_time,
+                filter_time,
                 &w.interface,
                 &w.operators,
                 &w.neighbours,

@@ -3,10 +3,17 @@
 //! the contact angle model's own angle).
 //!
 //! At each end of the wetted part of the floor (the contour's wall segments on
-//! the box's lower side), a circle is fitted (Pratt's algebraic fit) to the
-//! contour's vertices on that end's half of the droplet; the angle is the one between the floor, pointing
-//! into the droplet, and the circle's tangent where it meets the floor,
-//! measured through the droplet. A circular cap shows its own angle. The
+//! the box's lower side), a circle is fitted to the contour's vertices on that
+//! end's side of the droplet's centroid, its centre on the centroid's
+//! vertical; the angle is the one between the floor, pointing into the
+//! droplet, and the circle's tangent where it meets the floor, measured
+//! through the droplet. A circular cap shows its own angle. A droplet that
+//! leans (on a tilted wall) has its centroid moved downhill of the middle of
+//! its wetted floor: the downhill half is steeper, the uphill half flatter
+//! (their circles' centres on the middle's vertical hid that: a droplet pinned
+//! under a tilt read 89.4 / 89.0° where a local fit of its contour within half
+//! its height of the floor reads 77.7 / 95.2°, on the centroid's vertical
+//! 86.7 / 92.0°: the lean shows, about a third of it). The
 //! contour bends within its kernel radius of the floor (its indicator sees no
 //! points beyond the wall), so vertices closer to the floor than `skip` are
 //! left out of the fit, and the circle is extrapolated to the floor. Local
@@ -39,8 +46,14 @@ impl FloorContact {
 }
 
 /// The droplet's contact with the floor y = `floor`, or None where the
-/// contour does not wet the floor.
-pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<FloorContact> {
+/// contour does not wet the floor; `axis` is the x of the droplet's centroid
+/// (the fitted circles' centres lie on its vertical).
+pub fn floor_contact(
+    contour: &Contour,
+    floor: Real,
+    skip: Real,
+    axis: Real,
+) -> Option<FloorContact> {
     let tolerance = 1e-9 * (1.0 + floor.abs());
     let (left, right) = contour
         .wall_segments
@@ -53,17 +66,16 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
     if right <= left {
         return None;
     }
-    let middle = 0.5 * (left + right);
     let angle = |contact: Real, into_droplet: Real| -> Option<(Real, Real)> {
         let mut points: Vec<Vector> = contour
             .segments
             .iter()
             .flat_map(|s| s.iter().copied())
-            .filter(|x| x[1] - floor >= skip && (x[0] - middle) * into_droplet <= 0.0)
+            .filter(|x| x[1] - floor >= skip && (x[0] - axis) * into_droplet <= 0.0)
             .collect();
         points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         points.dedup();
-        let (centre, radius) = fit_circle_over(&points, middle)?;
+        let (centre, radius) = fit_circle_over(&points, axis)?;
         // Where the circle meets the floor, on the side of this contact point.
         let h = floor - centre[1];
         let half_chord2 = radius * radius - h * h;
@@ -185,7 +197,7 @@ mod tests {
             let r = 0.1;
             // The cap of angle θ: its centre lies −R cos θ above the floor.
             let contour = cap(r, -r * theta.cos(), 400);
-            let (left, right) = floor_contact(&contour, 0.0, 0.002)
+            let (left, right) = floor_contact(&contour, 0.0, 0.002, 0.5)
                 .map(|c| c.angles)
                 .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             for (side, measured) in [("left", left), ("right", right)] {
@@ -206,11 +218,11 @@ mod tests {
         let contour =
             |gap: Real| polar_contour(0.0, std::f64::consts::TAU, 400, |_| 0.1, 0.1 + gap, 0.01);
         // Within the band the fit leaves out (0.002): touching.
-        let c = floor_contact(&contour(0.001), 0.0, 0.002).expect("a contact");
+        let c = floor_contact(&contour(0.001), 0.0, 0.002, 0.5).expect("a contact");
         assert_eq!(c.angles, (std::f64::consts::PI, std::f64::consts::PI));
         assert!(c.wetted_length().abs() < 1e-9, "{}", c.wetted_length());
         // Well above it the circle says nothing about the wetted piece.
-        let c = floor_contact(&contour(0.02), 0.0, 0.002).expect("a contact");
+        let c = floor_contact(&contour(0.02), 0.0, 0.002, 0.5).expect("a contact");
         assert!(c.angles.0.is_nan() && c.angles.1.is_nan(), "{:?}", c.angles);
     }
 
@@ -232,7 +244,7 @@ mod tests {
                     -r * theta.cos(),
                     r * theta.sin(),
                 );
-                let c = floor_contact(&contour, 0.0, 0.008).expect("a contact");
+                let c = floor_contact(&contour, 0.0, 0.008, 0.5).expect("a contact");
                 for angle in [c.angles.0, c.angles.1] {
                     assert!(
                         (angle.to_degrees() - 60.0).abs() < 1.2,
@@ -245,10 +257,31 @@ mod tests {
     }
 
     #[test]
+    fn a_leaning_cap_is_steeper_downhill() {
+        // A 90° cap of radius 0.1 sheared by x' = x + s·y (s = 0.1, leaning
+        // towards +x over the same base): its tangents at the feet turn to
+        // 84.3° (left) and 95.7° (right). Centred on the centroid's vertical
+        // (moved s·4R/3π) the circles show the lean, about half of it
+        // (measured 87.2 / 92.7°).
+        let (r, s) = (0.1, 0.1);
+        let mut contour = cap(r, 0.0, 400);
+        for segment in &mut contour.segments {
+            for x in segment.iter_mut() {
+                x[0] += s * x[1];
+            }
+        }
+        let axis = 0.5 + s * 4.0 * r / (3.0 * std::f64::consts::PI);
+        let c = floor_contact(&contour, 0.0, 0.002, axis).expect("a contact");
+        let (left, right) = (c.angles.0.to_degrees(), c.angles.1.to_degrees());
+        assert!(right - left > 3.0, "{left:.2}° / {right:.2}°");
+        assert!(left > 84.3 && right < 95.7, "{left:.2}° / {right:.2}°");
+    }
+
+    #[test]
     fn no_angle_without_a_wetted_floor() {
         let mut contour = cap(0.1, 0.05, 100);
         contour.wall_segments.clear();
-        assert!(floor_contact(&contour, 0.0, 0.0).is_none());
+        assert!(floor_contact(&contour, 0.0, 0.0, 0.5).is_none());
     }
 
     /// Points on a lattice of spacing δr in [0, 0.4] × [0, 0.12], fluid 2
@@ -286,10 +319,14 @@ mod tests {
             let theta = degrees.to_radians();
             let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
             let contour = lattice_cap(theta, radius, spacing);
-            let (left, right) =
-                floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-                    .map(|c| c.angles)
-                    .unwrap_or_else(|| panic!("no angles at {degrees}°"));
+            let (left, right) = floor_contact(
+                &contour,
+                0.0,
+                super::super::CONTACT_ANGLE_SKIP * spacing,
+                0.2,
+            )
+            .map(|c| c.angles)
+            .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             println!(
                 "cap of {degrees}° (R = {radius:.4} m): measured {:.2}° / {:.2}°",
                 left.to_degrees(),

@@ -39,6 +39,42 @@ def test_the_contact_angle_sets_how_far_the_sessile_droplet_spreads():
         assert final[60.0][name] < 80.0 and final[120.0][name] > 100.0, (name, final)
 
 
+def test_hysteresis_pins_the_droplet_under_a_small_tilt_and_lets_it_slide_under_a_large_one():
+    """A master tilts gravity through the unit's acceleration_x input once the
+    square has settled into a cap (θ_mda 110°, θ_mdr 70°, so θ_s 88°;
+    U_ref 0.1 mm/s; 7 points across, μ₂ raised). Hysteresis holds back at most
+    σ(cos θ_mdr − cos θ_mda) = 0.0161 N/m of the weight along the wall, which
+    is ρ₂·A·a = 0.0057 N/m at a = 0.002 m/s² and 0.142 N/m at 0.05 m/s²: the
+    first leans and stops, the second slides, and either way the downhill
+    angle exceeds the uphill one."""
+    settings = {**runnable("sessile_droplet"), "fluid2.viscosity": 0.2,
+                "numerics.viscosity": "implicit", "contact_angle.advancing": 110.0,
+                "contact_angle.receding": 70.0, "contact_angle.velocity_scale": 1e-4}
+    names = ["fluid2.centroid_x", "fluid2.velocity_x", "fluid2.contact_angle_left",
+             "fluid2.contact_angle_right"]
+    runs = {}
+    for tilt in (0.002, 0.05):
+        unit = Unit("sessile_droplet", name=f"tilt {tilt}")
+        unit.start(settings, stop=7.0)
+        settled = unit.record([0.5] * 8, names)[-1]
+        unit.set({"acceleration_x": tilt})
+        runs[tilt] = [[a - b if k == 0 else a for k, (a, b) in enumerate(zip(row, settled))]
+                      for row in unit.record([0.5] * 6, names)]
+        assert not unit.errors(), unit.errors()
+        unit.free(unload=False)
+    # Measured after 3 s: at 0.002 m/s² moved 1.3 mm, 0.3 mm of it in the last
+    # second, at −0.03 mm/s, angles 96.2 / 100.3° (without hysteresis, 88° on
+    # both sides: 6.5 mm, 3.4 mm, 3.9 mm/s and accelerating); at 0.05 m/s²
+    # 142 mm at 81 mm/s, angles 44.9 / 132.9°.
+    small = runs[0.002]
+    (shift, speed, left, right) = small[-1]
+    assert shift < 0.003 and shift - small[-3][0] < 0.001 and abs(speed) < 3e-4, small
+    assert right > left, small
+    (shift, speed, left, right) = runs[0.05][-1]
+    assert shift > 0.05 and speed > 0.01, runs[0.05]
+    assert right > left + 20.0, runs[0.05]
+
+
 def test_stop_time_that_is_not_a_multiple_of_the_step():
     result = simulate_fmu(fmu_path("falling_blob"), stop_time=0.105, output_interval=0.02,
                           start_values=runnable("falling_blob"))

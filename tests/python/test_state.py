@@ -35,6 +35,28 @@ def test_rolling_back_repeats_the_run_exactly():
     unit.free(unload=False)
 
 
+def test_rolling_back_a_moving_contact_line_repeats_it_exactly():
+    """The contact line's speed, averaged over time for Eq. 13, is part of
+    the state: a tilted droplet with hysteresis rolls back bit for bit."""
+    scene = "sessile_droplet"
+    names = ["fluid2.centroid_x", "fluid2.contact_angle_left", "fluid2.contact_angle_right",
+             "solver.steps"]
+    unit = Unit(scene)
+    unit.start({**runnable(scene), "contact_angle.advancing": 110.0,
+                "contact_angle.receding": 70.0, "contact_angle.velocity_scale": 0.05},
+               stop=2.0)
+    unit.set({"acceleration_x": 0.05})
+    unit.record([0.25] * 2, names)
+    state = unit.fmu.getFMUstate()
+    time = unit.time
+    first = unit.record([0.25] * 2, names)
+    unit.fmu.setFMUstate(state)
+    unit.time = time
+    assert unit.record([0.25] * 2, names) == first
+    unit.fmu.freeFMUstate(state)
+    unit.free(unload=False)
+
+
 def test_state_of_initialisation_and_input_are_restored():
     unit = Unit(SCENE)
     unit.start(runnable(SCENE), stop=1.0)
