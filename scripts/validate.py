@@ -19,7 +19,7 @@ import matplotlib
 import numpy as np
 from fmpy import simulate_fmu
 
-from young_laplace import cap_radius
+from young_laplace import as_measured, cap_radius, sessile_drop
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -360,15 +360,23 @@ def cap(theta_degrees, area=0.0036):
     return radius, radius * (1 - math.cos(theta)), 2 * radius * math.sin(theta)
 
 
-def sessile_sweep(spacings, stop=20.0):
+# The sweep's run length per angle: the 30° square spreads slowly against the
+# raised viscosity (at δr 0.003 still +2.8 % high at 20 s, +0.8 % at 40 s).
+# (At 180° a longer run does not settle: at δr 0.003 it rocks between 164°
+# and 180° through 40 s, rolling away.)
+SESSILE_STOP = {30.0: 40.0}
+
+
+def sessile_sweep(spacings, default_stop=20.0):
     """cases.md, case 3: the square (0.06² m², 0.06/δr points a side) relaxes
     to the cap of each angle; μ₂ raised to 0.2 Pa·s with implicit viscosity so
-    that it comes to rest within `stop` (the equilibrium does not depend on
-    μ₂). Returns the table's rows; plots the last resolution's shapes on the
-    analytic caps."""
+    that it comes to rest within `default_stop` (SESSILE_STOP for the slow angles; the
+    equilibrium does not depend on μ₂). Returns the table's rows; plots the
+    last resolution's shapes on the analytic caps."""
     rows, shapes = [], {}
     for dr in spacings:
         for angle in SESSILE_ANGLES:
+            stop = SESSILE_STOP.get(angle, default_stop)
             # At 180° the droplet rocks on its shrinking base for longer.
             viscosity = 0.5 if angle == 180.0 else 0.2
             values = {"numerics.particle_spacing": dr, "fluid2.viscosity": viscosity,
@@ -377,7 +385,7 @@ def sessile_sweep(spacings, stop=20.0):
             vtk = tempfile.mkdtemp(prefix="mpldd-sessile-")
             result, wall, why = run_to_end("sessile_droplet", stop, 0.5, dict(values, **{
                 "output.vtk_dir": vtk, "output.vtk_interval": stop}))
-            label = f"| {dr:g} | {angle:g}° |"
+            label = f"| {dr:g} | {angle:g}° | {stop:g} |"
             if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
                 reason = why if isinstance(why, str) else "stopped"
                 rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | {reason} |")
@@ -413,11 +421,134 @@ def sessile_sweep(spacings, stop=20.0):
         ax.set_aspect("equal")
         ax.set_title(f"θ = {angle:g}°", fontsize=9)
         ax.tick_params(labelsize=7)
-    fig.suptitle(f"Sessile droplet at t = {stop:g} s (δr = {spacings[-1]:g}): points of fluid 2 on the cap of equal area under their centroid")
+    fig.suptitle(f"Sessile droplet at rest (δr = {spacings[-1]:g}): points of fluid 2 on the cap of equal area under their centroid")
     fig.tight_layout()
     fig.savefig(PLOTS / "sessile_shapes.png", dpi=100)
     plt.close(fig)
     return rows
+
+
+SPREADING_CONFIGURATIONS = [
+    ("no ST, no DCA", {"effects.surface_tension": False, "effects.contact_angle": False}),
+    ("ST", {"effects.surface_tension": True, "effects.contact_angle": False}),
+    ("ST + DCA (60°)", {"effects.surface_tension": True, "effects.contact_angle": True}),
+]
+WATER = dict(sigma=0.0728, delta_rho=998.8, g=9.81)
+
+
+def values_of(label):
+    return dict(SPREADING_CONFIGURATIONS)[label]
+
+
+def spreading(equilibrium_spacings):
+    """cases.md, case 4: the three configurations of the 0.5 m and the 2 mm
+    half disc with the case's viscosities (spreading curves), and the 2 mm
+    drop's equilibrium with ST + DCA at `equilibrium_spacings` (μ₂ raised to
+    0.03 Pa·s, implicit, so that it settles within 0.1 s) against the
+    Young–Laplace drop of its area. Returns the two tables' rows."""
+    curves, rows = {}, []
+    sizes = [("droplet_spreading", "0.5 m", 1.0, 0.01), ("droplet_spreading_2mm", "2 mm", 0.3, 0.005)]
+    for scene, size, stop, interval in sizes:
+        for label, values in SPREADING_CONFIGURATIONS:
+            result, wall, why = run_to_end(scene, stop, interval, values)
+            if result is None:
+                rows.append(f"| {size} | {label} | – | – | {wall:.1f} | – | – | – | {why} |")
+                continue
+            curves[(size, label)] = result
+            note = "" if stopped_early(result, stop) is None and not isinstance(why, str) else \
+                f"stopped at t = {result['time'][-1]:.3f}: {why}"
+            late = result["time"] >= 0.5 * stop
+            rows.append(f"| {size} | {label} | {int(result['solver.points'][-1])} | "
+                        f"{int(result['solver.steps'][-1])} | {wall:.1f} | {rate(result, wall):.2e} | "
+                        f"{result['fluid2.width'][late].min() * 1000:.2f}–{result['fluid2.width'][late].max() * 1000:.2f} | "
+                        f"{result['fluid2.height'][late].min() * 1000:.2f}–{result['fluid2.height'][late].max() * 1000:.2f} | {note} |")
+    equilibrium, runs = [], []
+    for dr in equilibrium_spacings:
+        values = {"numerics.particle_spacing": dr, "fluid2.viscosity": 0.03,
+                  "numerics.viscosity": "implicit"}
+        vtk = tempfile.mkdtemp(prefix="mpldd-spreading-")
+        result, wall, why = run_to_end("droplet_spreading_2mm", 0.1, 0.005, dict(values, **{
+            "output.vtk_dir": vtk, "output.vtk_interval": 0.1}))
+        if result is None or stopped_early(result, 0.1) is not None or isinstance(why, str):
+            equilibrium.append(f"| {dr * 1000:g} | – | – | {wall:.1f} | – | – | – | – | – | {why} |")
+            shutil.rmtree(vtk, ignore_errors=True)
+            continue
+        drop = sessile_drop(result["fluid2.area"][0], 60.0, **WATER)
+        length, angle = as_measured(drop, skip=2 * dr)
+        last = {name: result[name][-1] for name in result.dtype.names}
+        h_error = 100 * (last["fluid2.height"] / drop.height - 1)
+        l_error = 100 * (last["fluid2.wetted_length"] / length - 1)
+        equilibrium.append(
+            f"| {dr * 1000:g} | {int(last['solver.points'])} | {int(last['solver.steps'])} | {wall:.1f} | "
+            f"{rate(result, wall):.2e} | {last['fluid2.height'] * 1000:.3f} ({h_error:+.2f} %) | "
+            f"{last['fluid2.wetted_length'] * 1000:.3f} ({l_error:+.2f} %) | "
+            f"{last['fluid2.contact_angle_left']:.1f}° / {last['fluid2.contact_angle_right']:.1f}° ({angle:.1f}°) | "
+            f"{last['kinetic_energy']:.1e} | |")
+        runs.append((dr, wall, abs(h_error), abs(l_error), last_points(vtk), drop))
+        shutil.rmtree(vtk, ignore_errors=True)
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6))
+    for row, (_, size, _, _) in zip(axes, sizes):
+        for label, _ in SPREADING_CONFIGURATIONS:
+            if (size, label) not in curves:
+                continue
+            r = curves[(size, label)]
+            unit = 1.0 if size == "0.5 m" else 1000.0
+            line, = row[0].plot(r["time"], r["fluid2.width"] * unit, label=label)
+            row[1].plot(r["time"], r["fluid2.height"] * unit, label=label)
+            if values_of(label)["effects.contact_angle"]:
+                row[0].plot(r["time"], r["fluid2.wetted_length"] * unit, ":", color=line.get_color(),
+                            label=f"{label}: wetted length")
+        length_unit = "m" if size == "0.5 m" else "mm"
+        row[0].set_ylabel(f"width [{length_unit}]")
+        row[1].set_ylabel(f"height [{length_unit}]")
+        for ax in row:
+            ax.set_xlabel("t [s]")
+            ax.set_title(f"{size} water half disc", fontsize=9)
+            ax.grid(alpha=0.3)
+        if size == "2 mm":
+            area = curves.get((size, SPREADING_CONFIGURATIONS[0][0]))
+            area = math.pi * 0.002 ** 2 / 2 if area is None else area["fluid2.area"][0]
+            for theta, style in ((60.0, "--"), (90.0, "-.")):
+                drop = sessile_drop(area, theta, **WATER)
+                row[0].axhline(drop.wetted_length * 1000, color="k", ls=style, lw=0.8,
+                               label=f"Young–Laplace {theta:g}°")
+                row[1].axhline(drop.height * 1000, color="k", ls=style, lw=0.8)
+        row[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "spreading.png", dpi=100)
+    plt.close(fig)
+
+    if runs:
+        fig, (shape, cost) = plt.subplots(1, 2, figsize=(10, 3.6))
+        dr, _, _, _, (points, phase), drop = runs[-1]
+        liquid = points[phase == 2]
+        shape.scatter(liquid[:, 0] * 1000, liquid[:, 1] * 1000, s=2, color="tab:blue",
+                      label=f"points of the drop, δr = {dr * 1000:g} mm")
+        x = np.concatenate([-drop.x[::-1], drop.x]) * 1000
+        y = np.concatenate([drop.y[::-1], drop.y]) * 1000
+        middle = liquid[:, 0].mean() * 1000
+        shape.plot(x + middle, y, "k-", lw=1, label="Young–Laplace, 60°")
+        shape.set_aspect("equal")
+        shape.set_xlabel("x [mm]")
+        shape.set_ylabel("y [mm]")
+        shape.set_ylim(-0.2, 2.8)
+        shape.legend(fontsize=7, loc="upper center")
+        shape.set_title("2 mm drop, ST + DCA, at t = 0.1 s (the interface lies δr/2 beyond the outer points)",
+                        fontsize=8)
+        walls = [r[1] for r in runs]
+        cost.loglog(walls, [max(r[2], 1e-3) for r in runs], "o-", label="|height error|")
+        cost.loglog(walls, [max(r[3], 1e-3) for r in runs], "s-", label="|wetted length error| (as measured)")
+        for r in runs:
+            cost.annotate(f"δr={r[0] * 1000:g} mm", (r[1], max(r[3], 1e-3)), fontsize=7)
+        cost.set_xlabel("wall time to t = 0.1 s [s]")
+        cost.set_ylabel("error [%]")
+        cost.grid(alpha=0.3, which="both")
+        cost.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(PLOTS / "spreading_equilibrium.png", dpi=100)
+        plt.close(fig)
+    return rows, equilibrium
 
 
 def hard_cases():
@@ -468,6 +599,23 @@ def hard_cases():
 
     row("square droplet, ten Lamb periods (13 s), δr = 0.0025", "square_droplet", 13.0, 0.05,
         {"numerics.particle_spacing": 0.0025}, square)
+
+    def sessile(result):
+        return (f"at the end: angles {result['fluid2.contact_angle_left'][-1]:.1f}° / "
+                f"{result['fluid2.contact_angle_right'][-1]:.1f}°, wetted "
+                f"{result['fluid2.wetted_length'][-1]:.4f} m, kinetic energy "
+                f"{result['kinetic_energy'][-1]:.1e} J/m")
+
+    for angle in (30.0, 180.0):
+        row(f"sessile square at {angle:g}°, the case's μ₂ = 0.01, 40 s, δr = 0.004", "sessile_droplet",
+            40.0, 0.5, {"numerics.particle_spacing": 0.004, "contact_angle.advancing": angle,
+                        "contact_angle.receding": angle}, sessile)
+    row("sessile square at 60°, 8 points across (δr = 0.0075), μ₂ = 0.2, 20 s", "sessile_droplet",
+        20.0, 0.5, {"numerics.particle_spacing": 0.0075, "fluid2.viscosity": 0.2,
+                    "numerics.viscosity": "implicit"}, sessile)
+    row("sessile square at 60°, one communication step of 1 s, δr = 0.004, μ₂ = 0.2, 20 s",
+        "sessile_droplet", 20.0, 1.0, {"numerics.particle_spacing": 0.004, "fluid2.viscosity": 0.2,
+                                       "numerics.viscosity": "implicit"}, sessile)
     return rows
 
 
@@ -508,6 +656,10 @@ def main():
     if "--only-sessile" in sys.argv:
         print("\n".join(sessile_sweep([0.004] if QUICK else [0.004, 0.003])))
         return
+    if "--only-spreading" in sys.argv:
+        rows, equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
+        print("\n".join(rows + [""] + equilibrium))
+        return
     if "--only-square" in sys.argv:
         # A look at the square droplet alone (prints its table; writes its plot).
         print("\n".join(square_droplet([0.00375, 0.0025, 0.00175])))
@@ -522,6 +674,7 @@ def main():
     sq = square_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175], () if QUICK else (0.3,))
     mode_rows, mode_t4 = mode_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175])
     sessile = sessile_sweep([0.004] if QUICK else [0.004, 0.003])
+    spread, spread_equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
     g = guesses()
     hard = [] if QUICK else hard_cases()
     cost_plot(h1_runs)
@@ -618,18 +771,60 @@ of each angle (θ_mda = θ_mdr = θ_s). μ₂ is raised from the case's 0.01 to
 0.2 Pa·s (0.5 at 180°; implicit viscosity) so that the droplet comes to rest within the
 20 s run: the equilibrium does not depend on μ₂, and with the case's value
 the frictionless contact line oscillates for minutes (docs/method.md). Errors
-against the cap of the square's area at t = 20 s; the angles are measured from
-the interface contour (a circle over each half, centred over the wetted floor),
+against the cap of the square's area at the run's end (20 s, 40 s at 30°,
+the slowest); the angles are measured from
+the interface contour (a circle over each half, centred above the centroid),
 not taken from the model. At 180° the cap has no wetted length: the column
 gives the measured one; a non-wetting droplet also rolls at the slightest
 push (nothing holds it in place on a flat wall), so it may end away from the
 box's middle.
 
-| δr | θ_s | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | kinetic energy [J/m] | note |
-|---|---|---|---|---|---|---|---|---|---|---|
+| δr | θ_s | t [s] | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | kinetic energy [J/m] | note |
+|---|---|---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(sessile)}
 
 ![sessile shapes](validation/sessile_shapes.png)
+
+## Spreading under gravity (cases.md, case 4; target: the three configurations' ordering explained, the 2 mm ST + DCA equilibrium within 3 % of the Young–Laplace drop)
+
+Water half discs on the floor, in air, with the case's viscosities, in three
+configurations: no surface tension and no contact angle, surface tension
+alone (the wall then neutral, 90°), both (θ = 60°). Width is the extent of
+the drop's points plus a spacing, height the contour's top over the floor
+(from t = stop/2 on, min–max). The 0.5 m drop (Bond 3.4 × 10⁴) is a dam break
+in all three: surface tension and the wall's angle act only over millimetres
+at its edge, and its equilibrium (a puddle 144 m long) lies far beyond the
+4 m box, which its front reaches at t ≈ 0.66 s. The 2 mm drop (Bond 0.54) is
+where they differ: without surface tension it runs out into a film over the
+whole 20 mm box (and its contour's area, a film one or two spacings thick,
+is no longer the drop's); with surface tension alone it stays near the
+neutral wall's Young–Laplace drop; with the contact angle it spreads to the
+60° drop and, at the case's μ₂ (Ohnesorge 0.003), keeps oscillating about
+it through t = 0.3 s.
+
+| drop | configuration | points | steps | wall [s] | point-steps/s | width [mm] | height [mm] | note |
+|---|---|---|---|---|---|---|---|---|
+{chr(10).join(spread)}
+
+![spreading curves](validation/spreading.png)
+
+**The 2 mm drop's equilibrium with ST + DCA**, μ₂ raised to 0.03 Pa·s
+(implicit) so that it comes to rest within 0.1 s (the equilibrium does not
+depend on μ₂), against the Young–Laplace drop of the seeded area at 60°
+(`scripts/young_laplace.py`; for the seeded half disc H = 1.476 mm, L =
+5.874 mm). The unit measures the wetted length and the angles from circles
+through each half of the contour (docs/method.md, "Measured contact
+angles"): on a drop that gravity flattens those read the half's mean bend,
+not the bend at the wall — on the Young–Laplace profile itself 52.1° and a
+wetted length 3.5 % longer. The wetted length is therefore compared with what
+the same measurement reads on the reference (`young_laplace.as_measured`,
+its angle in brackets); the height (the contour's top) needs no such care.
+
+| δr [mm] | points | steps | wall [s] | point-steps/s | height [mm] | wetted length, as measured [mm] | angles (reference as measured) | kinetic energy [J/m] | note |
+|---|---|---|---|---|---|---|---|---|---|
+{chr(10).join(spread_equilibrium)}
+
+![2 mm equilibrium](validation/spreading_equilibrium.png)
 
 ## Hard cases (cases.md, "Stability under hard cases")
 

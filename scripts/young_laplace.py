@@ -105,3 +105,22 @@ def sessile_drop(area, theta_degrees, sigma, delta_rho, g):
     zs = np.concatenate([[0.0], np.asarray(zs)]) if flat > 0.0 else np.asarray(zs)
     return SessileDrop(height=z_w * scale, wetted_length=(2.0 * x_w + flat) * scale,
                        apex_curvature=b / scale, x=xs * scale, y=(z_w - zs) * scale)
+
+
+def as_measured(drop, skip):
+    """The wetted length (m) and contact angle (degrees) that the unit's
+    outputs read on this profile: the measurement of
+    src/observables/wetting.rs (a circle through each half of the contour
+    above `skip` over the wall, its centre on the droplet's axis, met with
+    the wall). On a circular cap they are the cap's own; on a drop that
+    gravity flattens the circle reads the half's mean bend, not the bend at
+    the wall (the 2 mm water drop at 60°: 52.0° and a wetted length 3.5 %
+    longer)."""
+    keep = np.asarray(drop.y) >= skip
+    x, y = np.asarray(drop.x)[keep], np.asarray(drop.y)[keep]
+    # (x − 0)² + y² = 2 y y_c + (R² − y_c²): linear in y_c and R² − y_c².
+    design = np.column_stack([2.0 * y, np.ones_like(y)])
+    (y_c, c), *_ = np.linalg.lstsq(design, x * x + y * y, rcond=None)
+    radius = math.sqrt(c + y_c * y_c)
+    half = math.sqrt(max(radius * radius - y_c * y_c, 0.0))
+    return 2.0 * half, math.degrees(math.acos(max(-1.0, min(1.0, -y_c / radius))))

@@ -589,12 +589,28 @@ impl Scene {
     /// re-checks the scene. The names are those of the variable table. A value
     /// that is refused leaves the scene as it was.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), SceneError> {
-        let variable = crate::variables::Variable::by_name(name)
-            .ok_or_else(|| error(name, "no such parameter"))?;
-        let value = variable.parse(value)?;
+        self.set_all([(name, value)])
+    }
+
+    /// Sets several parameters as [`Scene::set`] does, checking the scene once
+    /// they are all in: values that only agree together (the advancing and
+    /// the receding angle) may come in any order. A refusal leaves the scene
+    /// as it was.
+    pub fn set_all<'a>(
+        &mut self,
+        values: impl IntoIterator<Item = (&'a str, &'a str)>,
+    ) -> Result<(), SceneError> {
         let before = self.clone();
-        let checked =
-            crate::variables::set_scene_value(self, variable, value).and_then(|()| self.validate());
+        let apply = || {
+            for (name, value) in values {
+                let variable = crate::variables::Variable::by_name(name)
+                    .ok_or_else(|| error(name, "no such parameter"))?;
+                let value = variable.parse(value)?;
+                crate::variables::set_scene_value(self, variable, value)?;
+            }
+            self.validate()
+        };
+        let checked = apply();
         if checked.is_err() {
             *self = before;
         }
@@ -976,6 +992,32 @@ particle_spacing = {spacing}
                 "{case} at {spacing}"
             );
         }
+    }
+
+    /// The CLI's --set values are checked together: both angles lowered in
+    /// either order, where one at a time the first is refused.
+    #[test]
+    fn values_that_agree_only_together_may_be_set_in_any_order() {
+        let text = std::fs::read_to_string("cases/sessile_droplet.toml").unwrap();
+        let mut scene = Scene::from_toml(&text).unwrap();
+        let error = scene.set("contact_angle.advancing", "30").unwrap_err();
+        assert!(
+            error.to_string().contains("contact_angle.advancing"),
+            "{error}"
+        );
+        assert_eq!(scene.contact_angle.as_ref().unwrap().advancing, 60.0);
+        let both = [
+            ("contact_angle.advancing", "30"),
+            ("contact_angle.receding", "30"),
+        ];
+        scene.set_all(both).unwrap();
+        assert_eq!(scene.contact_angle.as_ref().unwrap().advancing, 30.0);
+        // A refusal among several leaves every value as it was.
+        let error = scene
+            .set_all([("contact_angle.receding", "20"), ("fluid2.density", "-1")])
+            .unwrap_err();
+        assert!(error.to_string().contains("fluid2.density"), "{error}");
+        assert_eq!(scene.contact_angle.as_ref().unwrap().receding, 30.0);
     }
 
     #[test]

@@ -160,9 +160,9 @@ fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
 
 fn run(args: RunArgs) -> Result<(), String> {
     let mut scene = Scene::from_file(&args.scene).map_err(|e| e.to_string())?;
-    for (name, value) in &args.sets {
-        scene.set(name, value).map_err(|e| e.to_string())?;
-    }
+    scene
+        .set_all(args.sets.iter().map(|(n, v)| (n.as_str(), v.as_str())))
+        .map_err(|e| e.to_string())?;
     if args.profile {
         return profile(&scene, args.steps);
     }

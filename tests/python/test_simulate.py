@@ -3,6 +3,8 @@ multiple of the step, random step sizes, early stop from step_finished."""
 import itertools
 import math
 import random
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +12,9 @@ import pytest
 from fmpy import simulate_fmu
 
 from conftest import SCENES, Unit, fmu_path, runnable
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+from young_laplace import as_measured, sessile_drop  # noqa: E402
 
 
 @pytest.mark.parametrize("scene", SCENES)
@@ -73,6 +78,39 @@ def test_hysteresis_pins_the_droplet_under_a_small_tilt_and_lets_it_slide_under_
     (shift, speed, left, right) = runs[0.05][-1]
     assert shift > 0.05 and speed > 0.01, runs[0.05]
     assert right > left + 20.0, runs[0.05]
+
+
+def test_the_2mm_drop_spreads_by_its_configuration_to_the_young_laplace_drop():
+    """cases.md, case 4 at the capillary scale (a 2 mm water half disc, Bond
+    0.54; δr 0.3 mm, μ₂ raised to 0.03 Pa·s so that it settles within 0.1 s;
+    the equilibrium does not depend on μ₂). Without surface tension it keeps
+    spreading into a film; with it alone the wall is neutral (90°); with the
+    contact angle at 60° it settles on the Young–Laplace drop of its area,
+    measured as the unit measures (young_laplace.as_measured)."""
+    dr = 0.0003
+    final = {}
+    for label, st, ca in (("none", False, False), ("st", True, False), ("st+dca", True, True)):
+        result = simulate_fmu(
+            fmu_path("droplet_spreading_2mm"), stop_time=0.1, output_interval=0.05,
+            start_values={"numerics.particle_spacing": dr, "fluid2.viscosity": 0.03,
+                          "numerics.viscosity": "implicit", "effects.surface_tension": st,
+                          "effects.contact_angle": ca})
+        final[label] = {name: result[name][-1] for name in result.dtype.names}
+        area = result["fluid2.area"][0]
+    widths = {k: v["fluid2.width"] for k, v in final.items()}
+    heights = {k: v["fluid2.height"] for k, v in final.items()}
+    # Measured: widths 11.0 / 6.2 / 4.5 mm, heights 0.79 / 1.43 / 1.82 mm.
+    assert widths["none"] > widths["st+dca"] > widths["st"], widths
+    assert heights["none"] < heights["st+dca"] < heights["st"], heights
+    assert widths["none"] > 0.01 and heights["none"] < 0.001, final["none"]
+    # Against the Young–Laplace drops of the seeded area (measured: heights
+    # −1.3 % at 90°, −2.5 % at 60°; wetted length as measured +4.7 %).
+    neutral = sessile_drop(area, 90.0, 0.0728, 998.8, 9.81)
+    assert heights["st"] == pytest.approx(neutral.height, rel=0.05)
+    wetting = sessile_drop(area, 60.0, 0.0728, 998.8, 9.81)
+    assert heights["st+dca"] == pytest.approx(wetting.height, rel=0.05)
+    length, _ = as_measured(wetting, skip=2 * dr)
+    assert final["st+dca"]["fluid2.wetted_length"] == pytest.approx(length, rel=0.06)
 
 
 def test_stop_time_that_is_not_a_multiple_of_the_step():

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-from young_laplace import sessile_drop  # noqa: E402
+from young_laplace import as_measured, sessile_drop  # noqa: E402
 
 
 @pytest.mark.parametrize("theta", [30.0, 60.0, 90.0, 120.0, 150.0])
@@ -54,3 +54,16 @@ def test_the_2mm_drop_satisfies_the_profiles_first_integral(theta):
     b, h = drop.apex_curvature, drop.height
     assert 1.0 - math.cos(math.radians(theta)) == pytest.approx(
         b * h + delta_rho * g * h * h / (2.0 * sigma), rel=1e-6)
+
+
+@pytest.mark.parametrize("theta", [30.0, 90.0, 150.0])
+def test_the_units_measurement_reads_a_cap_exactly_and_a_flattened_drop_flatter(theta):
+    # Without gravity the circle through the half profile is the cap itself.
+    cap = sessile_drop(0.0036, theta, sigma=0.02361, delta_rho=796.88, g=0.0)
+    length, angle = as_measured(cap, skip=0.008)
+    assert length == pytest.approx(cap.wetted_length, rel=1e-6)
+    assert angle == pytest.approx(theta, abs=1e-6)
+    # The 2 mm water drop: the half's mean bend is gentler than at the wall.
+    drop = sessile_drop(0.5 * math.pi * 0.002 ** 2, theta, 0.0728, 998.8, 9.81)
+    length, angle = as_measured(drop, skip=0.0004)
+    assert angle < theta - 3.0 and length > drop.wetted_length * 1.02
