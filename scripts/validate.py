@@ -452,12 +452,13 @@ def spreading(equilibrium_spacings):
         for label, values in SPREADING_CONFIGURATIONS:
             result, wall, why = run_to_end(scene, stop, interval, values)
             if result is None:
-                rows.append(f"| {size} | {label} | – | – | {wall:.1f} | – | – | – | {why} |")
+                rows.append(f"| {size} | {label} | – | – | {wall:.1f} | – | – | – | "
+                            f"{why if isinstance(why, str) else 'stopped'} |")
                 continue
             curves[(size, label)] = result
             note = "" if stopped_early(result, stop) is None and not isinstance(why, str) else \
-                f"stopped at t = {result['time'][-1]:.3f}: {why}"
-            late = result["time"] >= 0.5 * stop
+                f"stopped at t = {result['time'][-1]:.3f}: {why if isinstance(why, str) else 'stopped'}"
+            late = result["time"] >= 0.5 * result["time"][-1]
             rows.append(f"| {size} | {label} | {int(result['solver.points'][-1])} | "
                         f"{int(result['solver.steps'][-1])} | {wall:.1f} | {rate(result, wall):.2e} | "
                         f"{result['fluid2.width'][late].min() * 1000:.2f}–{result['fluid2.width'][late].max() * 1000:.2f} | "
@@ -470,7 +471,8 @@ def spreading(equilibrium_spacings):
         result, wall, why = run_to_end("droplet_spreading_2mm", 0.1, 0.005, dict(values, **{
             "output.vtk_dir": vtk, "output.vtk_interval": 0.1}))
         if result is None or stopped_early(result, 0.1) is not None or isinstance(why, str):
-            equilibrium.append(f"| {dr * 1000:g} | – | – | {wall:.1f} | – | – | – | – | – | {why} |")
+            equilibrium.append(f"| {dr * 1000:g} | – | – | {wall:.1f} | – | – | – | – | – | "
+                               f"{why if isinstance(why, str) else 'stopped'} |")
             shutil.rmtree(vtk, ignore_errors=True)
             continue
         drop = sessile_drop(result["fluid2.area"][0], 60.0, **WATER)
@@ -514,6 +516,10 @@ def spreading(equilibrium_spacings):
                 row[0].axhline(drop.wetted_length * 1000, color="k", ls=style, lw=0.8,
                                label=f"Young–Laplace {theta:g}°")
                 row[1].axhline(drop.height * 1000, color="k", ls=style, lw=0.8)
+                if theta == 60.0:
+                    spacing = 0.0002  # the scene's
+                    row[0].axhline(as_measured(drop, 2 * spacing)[0] * 1000, color="0.5", ls=style, lw=0.8,
+                                   label="Young–Laplace 60°, wetted length as the unit measures it")
         row[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(PLOTS / "spreading.png", dpi=100)
@@ -769,7 +775,7 @@ n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per period).
 The ethanol square (0.06 × 0.06 m, 0.0036 m²) on the floor relaxes to the cap
 of each angle (θ_mda = θ_mdr = θ_s). μ₂ is raised from the case's 0.01 to
 0.2 Pa·s (0.5 at 180°; implicit viscosity) so that the droplet comes to rest within the
-20 s run: the equilibrium does not depend on μ₂, and with the case's value
+run: the equilibrium does not depend on μ₂, and with the case's value
 the frictionless contact line oscillates for minutes (docs/method.md). Errors
 against the cap of the square's area at the run's end (20 s, 40 s at 30°,
 the slowest); the angles are measured from
@@ -815,7 +821,7 @@ depend on μ₂), against the Young–Laplace drop of the seeded area at 60°
 5.874 mm). The unit measures the wetted length and the angles from circles
 through each half of the contour (docs/method.md, "Measured contact
 angles"): on a drop that gravity flattens those read the half's mean bend,
-not the bend at the wall — on the Young–Laplace profile itself 52.1° and a
+not the bend at the wall — on the Young–Laplace profile itself about 52° and a
 wetted length 3.5 % longer. The wetted length is therefore compared with what
 the same measurement reads on the reference (`young_laplace.as_measured`,
 its angle in brackets); the height (the contour's top) needs no such care.

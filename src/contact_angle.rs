@@ -126,6 +126,10 @@ impl TriplePoint {
 /// 1–2 mm/s); averaged over a few of them the line's own motion remains.
 pub const LINE_SPEED_PERIODS: Real = 4.0;
 
+/// Walls whose normals agree to this cosine (25°) hold the same end of the
+/// contact line: one element of a polyline, or the next of a curved wall.
+pub const SAME_WALL_COSINE: Real = 0.9;
+
 /// One end of the contact line (in 2D a contact point), followed from step to
 /// step.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -153,12 +157,14 @@ pub struct ContactLines {
 }
 
 impl ContactLines {
-    /// Groups `points` into the line's ends (the same wall, contact points
-    /// within `radius` of the group's first), carries each end's speed over
-    /// from the nearest end of the last update within `2·radius` on the same wall
-    /// (a new end starts at rest), moves it towards the mean speed of its
-    /// points by the weight 1 − exp(−Δt/`filter_time`), and gives each point
-    /// its end's speed.
+    /// Groups `points` into the line's ends (a wall facing the same way
+    /// within [`SAME_WALL_COSINE`], the same advancing direction, contact
+    /// points within `radius` of the group's first: the two ends of a base
+    /// shorter than `radius` stay apart), carries each end's speed over from
+    /// the nearest end of the last update within `2·radius` that matches it
+    /// so (a new end starts at rest), moves it towards the mean speed of its
+    /// points by the weight 1 − exp(−Δt/`filter_time`) (none where Δt ≤ 0),
+    /// and gives each point its end's speed.
     pub fn track(
         &mut self,
         points: &mut [TriplePoint],
@@ -166,9 +172,14 @@ impl ContactLines {
         filter_time: Real,
         radius: Real,
     ) {
-        let same_wall = |a: &Vector, b: &Vector| (a - b).norm_squared() < 1e-12;
+        // One end: the same wall (or the next element of a curved one) and direction.
+        let same_end =
+            |normal: &Vector, advance: &Vector, other_normal: &Vector, other: &Vector| {
+                normal.dot(other_normal) > SAME_WALL_COSINE && advance.dot(other) > 0.0
+            };
         struct Group {
             first: Vector,
+            first_advance: Vector,
             wall_normal: Vector,
             contact: Vector,
             advance: Vector,
@@ -179,12 +190,13 @@ impl ContactLines {
         let mut group_of = Vec::with_capacity(points.len());
         for p in points.iter() {
             let found = groups.iter().position(|g| {
-                same_wall(&g.wall_normal, &p.wall_normal)
+                same_end(&g.wall_normal, &g.first_advance, &p.wall_normal, &p.advance)
                     && (g.first - p.contact).norm_squared() < radius * radius
             });
             let k = found.unwrap_or_else(|| {
                 groups.push(Group {
                     first: p.contact,
+                    first_advance: p.advance,
                     wall_normal: p.wall_normal,
                     contact: Vector::zeros(),
                     advance: Vector::zeros(),
@@ -215,8 +227,7 @@ impl ContactLines {
                 let before = self
                     .ends
                     .iter()
-                    .filter(|e| same_wall(&e.wall_normal, &g.wall_normal))
-                    .filter(|e| e.advance.dot(&advance) > 0.0)
+                    .filter(|e| same_end(&e.wall_normal, &e.advance, &g.wall_normal, &advance))
                     .map(|e| ((e.position - position).norm_squared(), e.speed))
                     .filter(|(d, _)| *d < 4.0 * radius * radius)
                     .min_by(|a, b| a.0.total_cmp(&b.0));
@@ -450,6 +461,59 @@ mod tests {
         assert!(s < 0.5 * (a + r), "{}", s.to_degrees());
         // Cap factor of a half sphere (90°): (1/2)^(1/3).
         assert!((cap_radius_factor(Real::to_radians(90.0)) - 0.5f64.cbrt()).abs() < 1e-12);
+    }
+
+    fn triple(contact: Real, advance: Real, speed: Real) -> TriplePoint {
+        TriplePoint {
+            index: 0,
+            advance: Vector::from([advance, 0.0]),
+            current: FRAC_PI_2,
+            speed,
+            line_speed: Real::NAN,
+            dynamic: FRAC_PI_2,
+            contact: Vector::from([contact, 0.0]),
+            wall_normal: Vector::from([0.0, 1.0]),
+            wall_angle: FRAC_PI_2,
+        }
+    }
+
+    #[test]
+    fn the_line_ends_are_followed_and_their_speeds_averaged_over_time() {
+        let (radius, tau) = (0.01, 0.1);
+        // A droplet's two ends on the floor, the left one of two points.
+        let mut points = vec![
+            triple(0.100, -1.0, 0.002),
+            triple(0.101, -1.0, 0.004),
+            triple(0.200, 1.0, 0.010),
+        ];
+        let mut lines = ContactLines::default();
+        lines.track(&mut points, 0.0, tau, radius);
+        assert_eq!(lines.ends.len(), 2);
+        // New ends start at rest.
+        assert!(points.iter().all(|p| p.line_speed == 0.0));
+        // After ln 2 · τ half way to the ends' mean speeds.
+        let later = tau * std::f64::consts::LN_2;
+        lines.track(&mut points, later, tau, radius);
+        let speeds: Vec<Real> = points.iter().map(|p| p.line_speed).collect();
+        for (got, expected) in speeds.iter().zip([0.0015, 0.0015, 0.005]) {
+            assert!((got - expected).abs() < 1e-12, "{speeds:?}");
+        }
+        // A clock set back (a state restored from elsewhere) moves nothing.
+        lines.track(&mut points, 0.5 * later, tau, radius);
+        assert_eq!(
+            points.iter().map(|p| p.line_speed).collect::<Vec<_>>(),
+            speeds
+        );
+        // An end further than 2 r_s from any of the last step's starts at rest.
+        let mut moved = vec![triple(0.130, -1.0, 0.002), triple(0.200, 1.0, 0.010)];
+        lines.track(&mut moved, 2.0 * later, tau, radius);
+        assert_eq!(moved[0].line_speed, 0.0);
+        assert!(moved[1].line_speed > 0.005);
+        // The two ends of a base shorter than r_s stay two ends.
+        let mut short = vec![triple(0.100, -1.0, -0.001), triple(0.104, 1.0, 0.003)];
+        let mut fresh = ContactLines::default();
+        fresh.track(&mut short, 0.0, tau, radius);
+        assert_eq!(fresh.ends.len(), 2);
     }
 
     fn model(advancing: Real, receding: Real) -> ContactAngle {

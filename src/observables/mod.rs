@@ -114,9 +114,12 @@ impl Observables {
         {
             o.height = height;
         }
+        // (Zero where both circles touch the floor at a point, 180°: the
+        // contour's wall pieces would count the film it bridges under the
+        // droplet, 37.5 mm at δr 0.004.)
         o.wetted_length = floor
             .map(|c| c.wetted_length())
-            .filter(|l| l.is_finite() && *l > 0.0)
+            .filter(|l| l.is_finite() && *l >= 0.0)
             .unwrap_or(c2.wetted_length);
         o.circularity = if c2.perimeter > 0.0 {
             2.0 * (std::f64::consts::PI * c2.area).sqrt() / c2.perimeter

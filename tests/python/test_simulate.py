@@ -70,12 +70,13 @@ def test_hysteresis_pins_the_droplet_under_a_small_tilt_and_lets_it_slide_under_
     # Measured after 3 s: at 0.002 m/s² moved 1.3 mm, 0.3 mm of it in the last
     # second, at −0.03 mm/s, angles 96.2 / 100.3° (without hysteresis, 88° on
     # both sides: 6.5 mm, 3.4 mm, 3.9 mm/s and accelerating); at 0.05 m/s²
-    # 142 mm at 81 mm/s, angles 44.9 / 132.9°.
+    # after 2.5 s (its front still 4 cm from the side wall) 104 mm at 70 mm/s,
+    # angles 56.5 / 116.9°.
     small = runs[0.002]
     (shift, speed, left, right) = small[-1]
-    assert shift < 0.003 and shift - small[-3][0] < 0.001 and abs(speed) < 3e-4, small
+    assert 0.0 < shift < 0.003 and shift - small[-3][0] < 0.001 and abs(speed) < 3e-4, small
     assert right > left, small
-    (shift, speed, left, right) = runs[0.05][-1]
+    (shift, speed, left, right) = runs[0.05][4]
     assert shift > 0.05 and speed > 0.01, runs[0.05]
     assert right > left + 20.0, runs[0.05]
 
