@@ -83,6 +83,11 @@ def run_to_end(scene, stop, interval, values):
     return result, wall, why
 
 
+def reason(why):
+    """The unit's log line saying why a run stopped, or "stopped" without one."""
+    return why if isinstance(why, str) else "stopped"
+
+
 def stopped_early(result, stop):
     """The time a run reached, if fmi2DoStep discarded a step before `stop`
     (FMPy then returns what it recorded); None when it reached the end."""
@@ -323,9 +328,9 @@ def square_droplet(spacings, boxes=(0.3,)):
             continue
         reached = stopped_early(result, 2.6)
         if reached is not None or isinstance(why, str):
-            reason = why.split("completed: ", 1)[-1].split(";")[0] if isinstance(why, str) else "stopped"
+            stop_reason = reason(why).split("completed: ", 1)[-1].split(";")[0]
             rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
-                        f"{wall:.1f} | – | – | – | – | stopped at t = {result['time'][-1]:.3f} s: {reason} |")
+                        f"{wall:.1f} | – | – | – | – | stopped at t = {result['time'][-1]:.3f} s: {stop_reason} |")
             continue
         t_max, t_min = lamb_cycle(result)
         area = result["fluid2.area"]
@@ -387,8 +392,7 @@ def sessile_sweep(spacings, default_stop=20.0):
                 "output.vtk_dir": vtk, "output.vtk_interval": stop}))
             label = f"| {dr:g} | {angle:g}° | {stop:g} |"
             if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
-                reason = why if isinstance(why, str) else "stopped"
-                rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | {reason} |")
+                rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | {reason(why)} |")
                 shutil.rmtree(vtk, ignore_errors=True)
                 continue
             _, height, length = cap(angle)
@@ -453,11 +457,11 @@ def spreading(equilibrium_spacings):
             result, wall, why = run_to_end(scene, stop, interval, values)
             if result is None:
                 rows.append(f"| {size} | {label} | – | – | {wall:.1f} | – | – | – | "
-                            f"{why if isinstance(why, str) else 'stopped'} |")
+                            f"{reason(why)} |")
                 continue
             curves[(size, label)] = result
             note = "" if stopped_early(result, stop) is None and not isinstance(why, str) else \
-                f"stopped at t = {result['time'][-1]:.3f}: {why if isinstance(why, str) else 'stopped'}"
+                f"stopped at t = {result['time'][-1]:.3f}: {reason(why)}"
             late = result["time"] >= 0.5 * result["time"][-1]
             rows.append(f"| {size} | {label} | {int(result['solver.points'][-1])} | "
                         f"{int(result['solver.steps'][-1])} | {wall:.1f} | {rate(result, wall):.2e} | "
@@ -472,7 +476,7 @@ def spreading(equilibrium_spacings):
             "output.vtk_dir": vtk, "output.vtk_interval": 0.1}))
         if result is None or stopped_early(result, 0.1) is not None or isinstance(why, str):
             equilibrium.append(f"| {dr * 1000:g} | – | – | {wall:.1f} | – | – | – | – | – | "
-                               f"{why if isinstance(why, str) else 'stopped'} |")
+                               f"{reason(why)} |")
             shutil.rmtree(vtk, ignore_errors=True)
             continue
         drop = sessile_drop(result["fluid2.area"][0], 60.0, **WATER)
@@ -542,15 +546,11 @@ def spreading(equilibrium_spacings):
         shape.legend(fontsize=7, loc="upper center")
         shape.set_title("2 mm drop, ST + DCA, at t = 0.1 s (the interface lies δr/2 beyond the outer points)",
                         fontsize=8)
-        walls = [r[1] for r in runs]
-        cost.loglog(walls, [max(r[2], 1e-3) for r in runs], "o-", label="|height error|")
-        cost.loglog(walls, [max(r[3], 1e-3) for r in runs], "s-", label="|wetted length error| (as measured)")
-        for r in runs:
-            cost.annotate(f"δr={r[0] * 1000:g} mm", (r[1], max(r[3], 1e-3)), fontsize=7)
-        cost.set_xlabel("wall time to t = 0.1 s [s]")
-        cost.set_ylabel("error [%]")
-        cost.grid(alpha=0.3, which="both")
-        cost.legend(fontsize=7)
+        lengths = [max(r[3], 1e-3) for r in runs]
+        error_against_cost(cost, [r[1] for r in runs],
+                           {"|height error|": [max(r[2], 1e-3) for r in runs],
+                            "|wetted length error| (as measured)": lengths},
+                           [f"δr={r[0] * 1000:g} mm" for r in runs], lengths, "wall time to t = 0.1 s [s]")
         fig.tight_layout()
         fig.savefig(PLOTS / "spreading_equilibrium.png", dpi=100)
         plt.close(fig)
@@ -566,9 +566,7 @@ def hard_cases():
         result, wall, why = run_to_end(scene, stop, interval, values)
         if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
             reached = "–" if result is None else f"{result['time'][-1]:.3f}"
-            reason = why if isinstance(why, str) else "stopped"
-            reason = reason.split(": ", 1)[-1]
-            rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason} |")
+            rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason(why).split(': ', 1)[-1]} |")
             return
         area = result["fluid2.area"]
         area_change = 100 * np.abs(area / area[0] - 1).max()
@@ -636,6 +634,19 @@ def guesses():
     return rows
 
 
+def error_against_cost(ax, walls, errors, labels, at, xlabel):
+    """Errors [%] (name → one per run) against the runs' wall times on log
+    axes, each run labelled with `labels` at its error `at`."""
+    for (name, values), marker in zip(errors.items(), "os^"):
+        ax.loglog(walls, values, f"{marker}-", label=name)
+    for label, wall, value in zip(labels, walls, at):
+        ax.annotate(label, (wall, value), fontsize=7)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("error [%]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+
+
 def cost_plot(hysing_runs):
     fig, ax = plt.subplots(figsize=(5, 3.6))
     ref = HYSING[1]
@@ -643,15 +654,9 @@ def cost_plot(hysing_runs):
     walls = [run[4] for run in hysing_runs]
     y_errors = [abs(r["fluid2.centroid_y"][-1] - ref["y3"]) / ref["y3"] * 100 for _, r, *_ in hysing_runs]
     v_errors = [abs(r["fluid2.velocity_y"].max() - ref["vmax"]) / ref["vmax"] * 100 for _, r, *_ in hysing_runs]
-    ax.loglog(walls, y_errors, "o-", label="|y_c(3) error|")
-    ax.loglog(walls, v_errors, "s-", label="|v_max error|")
-    for (dr, *_), w, e in zip(hysing_runs, walls, y_errors):
-        ax.annotate(f"δr={dr:g}", (w, e), fontsize=7)
-    ax.set_xlabel("wall time to t = 3 [s]")
-    ax.set_ylabel("error [%]")
+    error_against_cost(ax, walls, {"|y_c(3) error|": y_errors, "|v_max error|": v_errors},
+                       [f"δr={dr:g}" for dr, *_ in hysing_runs], y_errors, "wall time to t = 3 [s]")
     ax.set_title("Hysing case 1: error against cost")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(PLOTS / "hysing_error_vs_time.png", dpi=100)
     plt.close(fig)

@@ -63,8 +63,8 @@ def test_hysteresis_pins_the_droplet_under_a_small_tilt_and_lets_it_slide_under_
         unit.start(settings, stop=7.0)
         settled = unit.record([0.5] * 8, names)[-1]
         unit.set({"acceleration_x": tilt})
-        runs[tilt] = [[a - b if k == 0 else a for k, (a, b) in enumerate(zip(row, settled))]
-                      for row in unit.record([0.5] * 6, names)]
+        # The centroid's shift from where it settled, the rest as they are.
+        runs[tilt] = [[row[0] - settled[0], *row[1:]] for row in unit.record([0.5] * 6, names)]
         assert not unit.errors(), unit.errors()
         unit.free(unload=False)
     # Measured after 3 s: at 0.002 m/s² moved 1.3 mm, 0.3 mm of it in the last
