@@ -130,6 +130,11 @@ pub const LINE_SPEED_PERIODS: Real = 4.0;
 /// contact line: one element of a polyline, or the next of a curved wall.
 pub const SAME_WALL_COSINE: Real = 0.9;
 
+/// Whether two wall normals belong to the same wall ([`SAME_WALL_COSINE`]).
+fn same_wall(normal: &Vector, other: &Vector) -> bool {
+    normal.dot(other) > SAME_WALL_COSINE
+}
+
 /// One end of the contact line (in 2D a contact point), followed from step to
 /// step.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -175,7 +180,7 @@ impl ContactLines {
         // One end: the same wall (or the next element of a curved one) and direction.
         let same_end =
             |normal: &Vector, advance: &Vector, other_normal: &Vector, other: &Vector| {
-                normal.dot(other_normal) > SAME_WALL_COSINE && advance.dot(other) > 0.0
+                same_wall(normal, other_normal) && advance.dot(other) > 0.0
             };
         struct Group {
             first: Vector,
@@ -362,7 +367,8 @@ impl TripleLine {
 
     /// The mirrors through which the curvature fit at `x` continues the
     /// interface beyond the walls: that of the nearest contact point within
-    /// `reach` on each wall.
+    /// `reach` on each wall (walls told apart as the line's ends are, by
+    /// [`SAME_WALL_COSINE`]: the elements of a curved wall are one wall).
     pub fn mirrors_near(&self, x: Vector, reach: Real) -> Vec<Mirror> {
         let mut nearest: Vec<(Real, &TriplePoint)> = Vec::new();
         for p in &self.points {
@@ -370,9 +376,10 @@ impl TripleLine {
             if d >= reach * reach {
                 continue;
             }
-            let same_wall =
-                |q: &TriplePoint| (q.wall_normal - p.wall_normal).norm_squared() < 1e-12;
-            match nearest.iter_mut().find(|(_, q)| same_wall(q)) {
+            match nearest
+                .iter_mut()
+                .find(|(_, q)| same_wall(&q.wall_normal, &p.wall_normal))
+            {
                 Some(best) if best.0 <= d => {}
                 Some(best) => *best = (d, p),
                 None => nearest.push((d, p)),
@@ -514,6 +521,36 @@ mod tests {
         let mut fresh = ContactLines::default();
         fresh.track(&mut short, 0.0, tau, radius);
         assert_eq!(fresh.ends.len(), 2);
+    }
+
+    #[test]
+    fn the_curvature_fit_takes_one_mirror_per_wall_and_the_elements_of_a_curved_one_are_one_wall() {
+        let on_wall = |x: Real, y: Real, normal_degrees: Real| {
+            let a = normal_degrees.to_radians();
+            TriplePoint {
+                contact: Vector::from([x, y]),
+                wall_normal: Vector::from([a.cos(), a.sin()]),
+                ..triple(0.0, 1.0, 0.0)
+            }
+        };
+        let line = |points| TripleLine { points };
+        let x = Vector::from([0.1, 0.01]);
+        // Both ends on the floor: the nearer one's mirror only.
+        let floor = line(vec![on_wall(0.09, 0.0, 90.0), on_wall(0.2, 0.0, 90.0)]);
+        let mirrors = floor.mirrors_near(x, 0.5);
+        assert_eq!(mirrors.len(), 1);
+        assert_eq!(mirrors[0].point, Vector::from([0.09, 0.0]));
+        // Two elements of a curved floor 10° apart hold one end: one mirror,
+        // the nearer element's.
+        let curved = line(vec![on_wall(0.095, 0.0, 85.0), on_wall(0.09, 0.0, 95.0)]);
+        let mirrors = curved.mirrors_near(x, 0.5);
+        assert_eq!(mirrors.len(), 1);
+        assert_eq!(mirrors[0].point, Vector::from([0.095, 0.0]));
+        // In a corner the floor and the side wall each give theirs.
+        let corner = line(vec![on_wall(0.09, 0.0, 90.0), on_wall(0.08, 0.02, 0.0)]);
+        assert_eq!(corner.mirrors_near(x, 0.5).len(), 2);
+        // Nothing beyond the reach.
+        assert!(corner.mirrors_near(x, 0.001).is_empty());
     }
 
     fn model(advancing: Real, receding: Real) -> ContactAngle {
