@@ -251,69 +251,83 @@ def square_scene_fmu(box):
 
 
 SQUARE_RADIUS = 0.075 / np.sqrt(np.pi)
+# The square droplet's and the small mode's resolutions: 11, 17, 24, 34 points per radius.
+SQUARE_SPACINGS = (0.00375, 0.0025, 0.00175, 0.00125)
 
 
-def width_extrema(t, width):
-    """Times and values of the width's local extrema (a parabola through five samples)."""
+def extrema(t, y):
+    """Times and values of the local extrema of y(t) (a parabola through five samples)."""
     out = []
     for i in range(2, len(t) - 2):
-        if (width[i] >= width[i - 1] and width[i] > width[i + 1]) or \
-                (width[i] <= width[i - 1] and width[i] < width[i + 1]):
-            c = np.polyfit(t[i - 2:i + 3] - t[i], width[i - 2:i + 3], 2)
+        if (y[i] >= y[i - 1] and y[i] > y[i + 1]) or (y[i] <= y[i - 1] and y[i] < y[i + 1]):
+            c = np.polyfit(t[i - 2:i + 3] - t[i], y[i - 2:i + 3], 2)
             out.append((t[i] - c[1] / (2 * c[0]), np.polyval(c, -c[1] / (2 * c[0]))))
     return out
+
+
+def period_of(t, y):
+    """The oscillation of y(t), which starts at an extremum at t = 0: its
+    extrema after the start, and the period as twice their mean spacing."""
+    found = extrema(t, y)
+    times = [e[0] for e in found]
+    return found, 2 * np.mean(np.diff([0.0] + times)) if times else float("nan")
 
 
 def mode_droplet(spacings, amplitude=0.05, stop=2.8):
     """The ethanol droplet of the square's area as a circle with a small mode 4,
     r = R (1 + ε cos 4φ): the linear Lamb oscillation itself, without the
-    square's corners and large amplitude. The width along x starts at its
-    maximum 2R(1 + ε); its extrema give the period and the decay."""
+    square's corners and large amplitude. Its mode-4 amplitude (fluid2.mode4)
+    starts at ε; its extrema give the period and the decay, and so do those
+    of the width along x (from 2R(1 + ε))."""
     fmu = square_variant_fmu("mode4_droplet", [(
         "rectangle = { min = [0.0625, 0.0625], max = [0.1375, 0.1375] }",
         f"circle = {{ center = [0.1, 0.1], radius = {SQUARE_RADIUS:.7f}, mode = [4.0, {amplitude}] }}")])
     # Lamb's period for the equal-area radius R (1 + ε²/2)^½.
     radius = SQUARE_RADIUS * np.sqrt(1 + amplitude ** 2 / 2)
     t4 = 2 * np.pi / np.sqrt(60 * 0.02361 / (798.88 * radius ** 3))
-    rows = []
+    rows, runs = [], []
     try:
         for dr in spacings:
             result, wall, why = run_to_end(fmu, stop, 0.005, {"numerics.particle_spacing": dr})
             if result is None or stopped_early(result, stop) is not None:
-                rows.append(f"| {dr:g} | – | – | {wall:.1f} | – | – | – | – | stopped: {why} |")
+                rows.append(f"| {dr:g} | – | – | {wall:.1f} | – | – | – | – | – | stopped: {reason(why)} |")
                 continue
-            t, width = result["time"], result["fluid2.width"]
-            extrema = width_extrema(t, width)
-            times = [e[0] for e in extrema]
-            # Successive extrema are half a period apart; the first is the start.
-            period = 2 * np.mean(np.diff([0.0] + times))
-            amplitudes = [abs(b[1] - a[1]) / 2 for a, b in zip([(0.0, width[0])] + extrema, extrema)]
-            decay = amplitudes[-1] / amplitudes[0] if len(amplitudes) > 1 else float("nan")
+            t = result["time"]
+            found, period = period_of(t, result["fluid2.mode4"])
+            _, width_period = period_of(t, result["fluid2.width"])
+            amplitudes = [result["fluid2.mode4"][0]] + [e[1] for e in found]
+            decay = abs(amplitudes[-1] / amplitudes[0])
             area = result["fluid2.area"]
             rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                         f"{wall:.1f} | {rate(result, wall):.2e} | {period:.3f} ({100 * (period / t4 - 1):+.1f} %) | "
-                        f"{' / '.join(f'{1000 * a:.2f}' for a in amplitudes)} | {100 * (1 - decay):.1f} % | "
+                        f"{width_period:.3f} ({100 * (width_period / t4 - 1):+.1f} %) | "
+                        f"{' / '.join(f'{a:+.4f}' for a in amplitudes)} | {100 * (1 - decay):.1f} % | "
                         f"{100 * np.abs(area / area[0] - 1).max():.2f} % |")
+            runs.append((dr, wall, 100 * (period / t4 - 1)))
     finally:
         shutil.rmtree(fmu.parent, ignore_errors=True)
-    return rows, t4
+    return rows, t4, runs
 
 
-def lamb_cycle(result):
-    """The first cycle of the width along x: mode 4 turns the square into a
-    diamond (widest) at T4/2 and back (narrowest) at T4. Returns (t of the
-    first maximum, t of the first minimum after it)."""
-    t, width = result["time"], result["fluid2.width"]
-    first = (t > 0.3) & (t < 1.0)
-    t_max = t[first][np.argmax(width[first])]
-    after = (t > t_max) & (t < t_max + 1.0)
-    t_min = t[after][np.argmin(width[after])]
+def lamb_cycle(t, y):
+    """The first cycle of y(t) (the width along x, or the mode-4 amplitude):
+    mode 4 turns the square into a diamond (y largest) at T4/2 and back (y
+    smallest) at T4. Returns (t of the first maximum, t of the first minimum
+    after it), each refined by a parabola through five samples."""
+    def refined(mask, pick):
+        k = np.flatnonzero(mask)[pick(y[mask])]
+        k = min(max(k, 2), len(t) - 3)
+        c = np.polyfit(t[k - 2:k + 3] - t[k], y[k - 2:k + 3], 2)
+        return t[k] - c[1] / (2 * c[0]) if c[0] != 0 else t[k]
+    t_max = refined((t > 0.3) & (t < 1.0), np.argmax)
+    t_min = refined((t > t_max) & (t < t_max + 1.0), np.argmin)
     return t_max, t_min
 
 
 def square_droplet(spacings, boxes=(0.3,)):
-    """The first Lamb cycle at each resolution (box 0.2 m), then at the middle
-    resolution in larger boxes (cases.md: the period must not depend on it)."""
+    """The first Lamb cycles at each resolution (box 0.2 m), then at the middle
+    resolution in larger boxes (cases.md: the period must not depend on it),
+    from the mode-4 amplitude and, for comparison, from the width."""
     rows, runs = [], []
     plans = [(dr, 0.2) for dr in spacings] + [(spacings[len(spacings) // 2], b) for b in boxes]
     for dr, box in plans:
@@ -324,35 +338,63 @@ def square_droplet(spacings, boxes=(0.3,)):
             shutil.rmtree(fmu.parent, ignore_errors=True)
         label = f"| {dr:g} | {box:g} |"
         if result is None:
-            rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | stopped: {why} |")
+            rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | – | – | stopped: {why} |")
             continue
         reached = stopped_early(result, 2.6)
         if reached is not None or isinstance(why, str):
             stop_reason = reason(why).split("completed: ", 1)[-1].split(";")[0]
             rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
-                        f"{wall:.1f} | – | – | – | – | stopped at t = {result['time'][-1]:.3f} s: {stop_reason} |")
+                        f"{wall:.1f} | – | – | – | – | – | – | – | stopped at t = {result['time'][-1]:.3f} s: {stop_reason} |")
             continue
-        t_max, t_min = lamb_cycle(result)
+        t, mode4 = result["time"], result["fluid2.mode4"]
+        t_max, t_min = lamb_cycle(t, mode4)
+        found, period = period_of(t, mode4)
+        w_max, w_min = lamb_cycle(t, result["fluid2.width"])
         area = result["fluid2.area"]
         area_change = 100 * np.abs(area / area[0] - 1).max()
+
+        def error(value):
+            return f"{value:.3f} ({100 * (value - T4) / T4:+.1f} %)"
         rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
-                    f"{wall:.1f} | {rate(result, wall):.2e} | {2 * t_max:.3f} ({100 * (2 * t_max - T4) / T4:+.1f} %) | "
-                    f"{t_min:.3f} ({100 * (t_min - T4) / T4:+.1f} %) | {area_change:.2f} % | |")
-        runs.append((dr, box, result))
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    for dr, box, result in runs:
-        ax.plot(result["time"], result["fluid2.width"], label=f"δr = {dr:g}, box {box:g} m")
-    for k in (0.5, 1.0, 1.5, 2.0):
-        ax.axvline(k * T4, color="k", ls="--", lw=0.8)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("width along x [m]")
-    ax.set_title("Square droplet: width; dashed multiples of T4/2 (Lamb, T4 = 1.2988 s)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+                    f"{wall:.1f} | {rate(result, wall):.2e} | {error(2 * t_max)} | {error(t_min)} | {error(period)} | "
+                    f"{' / '.join(f'{a:+.3f}' for a in [mode4[0]] + [e[1] for e in found])} | "
+                    f"{2 * w_max:.3f} / {w_min:.3f} | {area_change:.2f} % | |")
+        runs.append((dr, box, result, wall, 100 * (period - T4) / T4))
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for dr, box, result, *_ in runs:
+        for ax, name in zip(axes, ["fluid2.mode4", "fluid2.width"]):
+            ax.plot(result["time"], result[name], label=f"δr = {dr:g}, box {box:g} m")
+    for ax in axes:
+        for k in (0.5, 1.0, 1.5, 2.0):
+            ax.axvline(k * T4, color="k", ls="--", lw=0.8)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("mode-4 amplitude ε₄")
+    axes[1].set_ylabel("width along x [m]")
+    axes[1].set_xlabel("t [s]")
+    axes[0].set_title("Square droplet; dashed multiples of T4/2 (Lamb, T4 = 1.2988 s)")
+    axes[0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(PLOTS / "square_droplet_width.png", dpi=100)
+    fig.savefig(PLOTS / "square_droplet.png", dpi=100)
     plt.close(fig)
-    return rows
+    return rows, [(dr, wall, error) for dr, box, _, wall, error in runs if box == 0.2]
+
+
+def square_cost_plot(square_runs, mode_runs):
+    """The mode-4 period's error against wall time: the square (over its run)
+    and the small mode."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for ax, runs, title in zip(axes, [square_runs, mode_runs], ["square droplet", "small mode 4"]):
+        if not runs:
+            continue
+        walls = [wall for _, wall, _ in runs]
+        errors = [abs(error) for *_, error in runs]
+        error_against_cost(ax, walls, {"|period error|": errors}, [f"δr={dr:g}" for dr, *_ in runs],
+                           errors, "wall time to t = 2.6–2.8 s [s]")
+        ax.axhline(2.0, color="k", ls="--", lw=0.8)
+        ax.set_title(f"{title}: period against T4 (target 2 %, dashed)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(PLOTS / "square_droplet_error_vs_time.png", dpi=100)
+    plt.close(fig)
 
 
 SESSILE_ANGLES = (30.0, 60.0, 90.0, 120.0, 150.0, 180.0)
@@ -673,7 +715,7 @@ def main():
         return
     if "--only-square" in sys.argv:
         # A look at the square droplet alone (prints its table; writes its plot).
-        print("\n".join(square_droplet([0.00375, 0.0025, 0.00175])))
+        print("\n".join(square_droplet(SQUARE_SPACINGS)[0]))
         return
     started = time.perf_counter()
     h1_spacings = [0.04, 0.02] if QUICK else [0.04, 0.0286, 0.02]
@@ -682,8 +724,9 @@ def main():
                         [0.04, (0.02, "0.02, laplacian stress", {"numerics.viscous_stress": "laplacian"}), 0.02])
     s1 = static_droplet([0.04, 0.02] if QUICK else [0.04, 0.02, 0.01], 1.0)
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
-    sq = square_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175], () if QUICK else (0.3,))
-    mode_rows, mode_t4 = mode_droplet([0.0025] if QUICK else [0.00375, 0.0025, 0.00175])
+    sq, square_runs = square_droplet([0.0025] if QUICK else SQUARE_SPACINGS, () if QUICK else (0.3,))
+    mode_rows, mode_t4, mode_runs = mode_droplet([0.0025] if QUICK else SQUARE_SPACINGS)
+    square_cost_plot(square_runs, mode_runs)
     sessile = sessile_sweep([0.004] if QUICK else [0.004, 0.003])
     spread, spread_equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
     g = guesses()
@@ -746,33 +789,41 @@ max|u|/√(σ/(ρ₁R)), the largest over t ∈ [0.5, 0.75] → over [0.75, 1].
 
 ## Square droplet (target: period within 2 % of T₄ = 1.2988 s, amplitude decaying, area within 1 %)
 
-The first Lamb cycle from the width along x: the square turns diamond
-(widest) at T₄/2 and square again (narrowest) at T₄; both estimates of T₄
-are given. The width is the extent of fluid 2's points, so a point flung out
-of the droplet would inflate it. The runs go to t = 2.6 s (two periods); the
-last row is the middle resolution in a 0.3 m box (the droplet centred), to
-show the period does not depend on the box.
+The first Lamb cycles from the mode-4 amplitude ε₄ (`fluid2.mode4`: the
+fourth moment of fluid 2's contour, ε for r = R(1 + ε cos 4φ); the square
+starts at −0.157, its corners on the diagonals): the square turns diamond
+(ε₄ largest) at T₄/2 and square again (smallest) at T₄; the period over the
+run is twice the mean spacing of ε₄'s extrema. The width along x (the
+extent of fluid 2's points) was this page's measure until 2026-12-16: it
+follows the tips' jets, not the mode (its first maximum is flat and split at
+the finer spacings), and read the period 3–5 % long at δr = 0.0025 where ε₄
+reads 11–15 %; its two estimates are kept in their column for comparison.
+The runs go to t = 2.6 s (two periods); the last row is δr = 0.0025 in a
+0.3 m box (the droplet centred), to show the period does not depend on the
+box.
 
-| δr | box [m] | points | steps | wall [s] | point-steps/s | 2 × first maximum | first minimum | area change | note |
-|---|---|---|---|---|---|---|---|---|---|
+| δr | box [m] | points | steps | wall [s] | point-steps/s | ε₄: 2 × first maximum | ε₄: first minimum | ε₄: period over the run | ε₄ at the start and the extrema | width: 2 × first max / first min [s] | area change | note |
+|---|---|---|---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(sq)}
 
-![square droplet width](validation/square_droplet_width.png)
+![square droplet: mode-4 amplitude and width](validation/square_droplet.png)
+
+![period error against wall time](validation/square_droplet_error_vs_time.png)
 
 ### The same droplet with a small mode 4 (the linear oscillation)
 
 The square's corners and its large amplitude (its boundary lies 11 % inside
-and 25 % outside the equal-area circle) make its first cycle a poor measure
-of the Lamb frequency alone. Here the droplet starts as the circle of the
-square's area with the mode r = R (1 + 0.05 cos 4φ) (`circle.mode` in a
-scene; conforming rings stretched by it), T₄ = {mode_t4:.4f} s for its
-equal-area radius. Period: twice the mean spacing of the width's extrema
-(t = 0 the first maximum); amplitudes: half the width's swing between
-successive extrema, mm (the physical viscous decay is of order
-n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per period).
+and 25 % outside the equal-area circle; nonlinear, its period is longer
+than Lamb's) make its first cycles a poor measure of the Lamb frequency
+alone. Here the droplet starts as the circle of the square's area with the
+mode r = R (1 + 0.05 cos 4φ) (`circle.mode` in a scene; conforming rings
+stretched by it), T₄ = {mode_t4:.4f} s for its equal-area radius. Period:
+twice the mean spacing of the extrema of ε₄ and, for comparison, of the
+width (t = 0 the first extremum); ε₄ at the start and at each extremum
+(the physical viscous decay is of order n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per period).
 
-| δr | points | steps | wall [s] | point-steps/s | period | amplitudes [mm] | decay over the run | area change |
-|---|---|---|---|---|---|---|---|---|
+| δr | points | steps | wall [s] | point-steps/s | period (ε₄) | period (width) | ε₄ at the start and the extrema | decay over the run | area change |
+|---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(mode_rows)}
 
 ## Sessile droplet, the static contact angle (cases.md, case 3; target: height and wetted length within 3 % of the cap of equal area, angles within 3°)

@@ -1,8 +1,9 @@
 //! The square ethanol droplet (cases.md, case 1) at a coarse resolution
 //! (δr = 0.0025, 17 points per radius): surface tension pulls the square
 //! round and beyond, into the mode-4 oscillation of the 2D Lamb period
-//! T₄ = 1.2988 s. Its width (x-extent) is largest half a period in (the
-//! square turned diamond) and smallest after a whole one.
+//! T₄ = 1.2988 s. Its mode-4 amplitude ε₄ (the contour's fourth moment,
+//! `fluid2.mode4`) starts at −0.157 (the square) and is largest half a
+//! period in (the square turned diamond), smallest again after a whole one.
 
 mod common;
 
@@ -11,61 +12,78 @@ use mpldd::observables::Observables;
 /// 2D Lamb period of mode 4 for the case's droplet (cases.md).
 const T4: f64 = 1.2988;
 
+/// The time of the largest (`largest`) or smallest sample of `series` within
+/// `range`, refined by a parabola through it and its neighbours, and that
+/// sample's value.
+fn extremum(series: &[(f64, f64)], range: std::ops::Range<f64>, largest: bool) -> (f64, f64) {
+    let k = (1..series.len() - 1)
+        .filter(|&k| range.contains(&series[k].0))
+        .max_by(|&a, &b| {
+            let order = series[a].1.total_cmp(&series[b].1);
+            if largest {
+                order
+            } else {
+                order.reverse()
+            }
+        })
+        .expect("samples in the range");
+    let ((t0, y0), (t1, y1), (_, y2)) = (series[k - 1], series[k], series[k + 1]);
+    let h = t1 - t0;
+    (t1 + 0.5 * h * (y0 - y2) / (y0 - 2.0 * y1 + y2), y1)
+}
+
 #[test]
 fn square_droplet_oscillates_with_the_lamb_period() {
     let mut scene = common::case("square_droplet");
     scene.set("numerics.particle_spacing", "0.0025").unwrap();
     let mut sim = scene.build();
     let start = Observables::measure(&sim);
-    let (mut series, mut worst_area) = (Vec::new(), 0.0f64);
+    let (mut series, mut worst_area) = (vec![(0.0, start.mode4)], 0.0f64);
     let mut t = 0.0;
-    while t < 1.6 - 1e-9 {
+    while t < 1.7 - 1e-9 {
         t += 0.01;
         sim.advance_to(t, |_| true)
             .unwrap_or_else(|e| panic!("t = {t}: {e}"));
         let o = Observables::measure(&sim);
         worst_area = worst_area.max((o.area / start.area - 1.0).abs());
-        series.push((sim.time, o.width));
+        series.push((sim.time, o.mode4));
     }
-    let widest = series
-        .iter()
-        .copied()
-        .fold((0.0, 0.0), |best, s| if s.1 > best.1 { s } else { best });
-    let narrowest =
-        series
-            .iter()
-            .copied()
-            .filter(|s| s.0 > widest.0)
-            .fold(
-                (0.0, f64::INFINITY),
-                |best, s| if s.1 < best.1 { s } else { best },
-            );
+    let diamond = extremum(&series, 0.3..1.1, true);
+    let square = extremum(&series, diamond.0..1.7, false);
     println!(
-        "{} points, {} steps: widest {:.4} m at t = {:.2} s (T₄/2 = {:.3}), narrowest {:.4} m at {:.2} s (T₄ = {T4}), area within {:.2} %",
+        "{} points, {} steps: ε₄ {:.4} at the start, {:.4} at t = {:.3} s (T₄/2 = {:.3}), {:.4} at {:.3} s (T₄ = {T4}), area within {:.2} %",
         sim.cloud.len(),
         sim.steps,
-        widest.1,
-        widest.0,
+        start.mode4,
+        diamond.1,
+        diamond.0,
         T4 / 2.0,
-        narrowest.1,
-        narrowest.0,
+        square.1,
+        square.0,
         100.0 * worst_area
     );
-    // Tolerances of this resolution (at δr = 0.0025 the first maximum comes
-    // 3 % late and the minimum 4 %); a curvature off by 2× moves them by 40 %.
+    // The square, then the diamond: the mode swung through the circle.
     assert!(
-        (widest.0 / (T4 / 2.0) - 1.0).abs() < 0.06,
-        "first widest at t = {:.2} s, T₄/2 = {:.3} s",
-        widest.0,
+        start.mode4 < -0.15 && diamond.1 > 0.12,
+        "ε₄ {:.4} then {:.4}",
+        start.mode4,
+        diamond.1
+    );
+    // Tolerances of this resolution: at δr = 0.0025 the diamond comes 11 %
+    // late and the square again 14 % (the small mode below: 11 %; it
+    // converges, docs/validation.md); a curvature off by 2× moves them by 40 %.
+    let (half, whole) = (2.0 * diamond.0 / T4 - 1.0, square.0 / T4 - 1.0);
+    assert!(
+        half > 0.0 && half < 0.15,
+        "diamond at t = {:.3} s, T₄/2 = {:.3} s",
+        diamond.0,
         T4 / 2.0
     );
     assert!(
-        (narrowest.0 / T4 - 1.0).abs() < 0.07,
-        "first narrowest again at t = {:.2} s, T₄ = {T4} s",
-        narrowest.0
+        whole > 0.0 && whole < 0.18,
+        "square again at t = {:.3} s, T₄ = {T4} s",
+        square.0
     );
-    // The square turned diamond: its width grows towards the diagonal.
-    assert!(widest.1 > 1.25 * start.width, "widest {:.4} m", widest.1);
     assert!(
         worst_area < 0.015,
         "area changed by {:.2} %",
@@ -109,14 +127,8 @@ fn a_small_mode_4_converges_towards_the_lamb_period() {
                 .unwrap_or_else(|e| panic!("δr = {spacing}, t = {t}: {e}"));
             series.push((sim.time, Observables::measure(&sim).width));
         }
-        // The first minimum, refined by a parabola through its neighbours.
-        let k = (1..series.len() - 1)
-            .min_by(|&a, &b| series[a].1.total_cmp(&series[b].1))
-            .unwrap();
-        let ((t0, w0), (t1, w1), (_, w2)) = (series[k - 1], series[k], series[k + 1]);
-        let h = t1 - t0;
-        let t_min = t1 + 0.5 * h * (w0 - w2) / (w0 - 2.0 * w1 + w2);
-        let narrowest = w1;
+        // The first minimum.
+        let (t_min, narrowest) = extremum(&series, 0.0..1.0, false);
         let error = 2.0 * t_min / period - 1.0;
         println!(
             "mode 4, ε = {amplitude}, δr = {spacing}: narrowest {narrowest:.5} m at t = {t_min:.3} s (T₄/2 = {:.3} s, {:+.1} %), 2R(1 − ε) = {:.5} m",

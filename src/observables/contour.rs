@@ -99,6 +99,49 @@ pub struct Contour {
     pub wetted_length: Real,
 }
 
+impl Contour {
+    /// The amplitude ε of the shape mode cos 4φ of the region the contour
+    /// bounds (with the box sides it wets), about `centre`: the real part of
+    /// its fourth complex moment ∫ (z − z_c)⁴ dA over πR⁶, R the radius of
+    /// equal area (πR² = ∫ dA), both by Green's theorem over the boundary
+    /// (∫ f dA = ∮ F dy with ∂F/∂x = f, exact on each straight segment by
+    /// three-point Gauss quadrature). For the boundary r = r₀(1 + ε cos 4φ)
+    /// it is ε(1 + ε²): the moment is ∫ r⁶/6 e^{4iφ} dφ = πεr₀⁶(1 + 5ε²/2)
+    /// and R⁶ = r₀⁶(1 + 3ε²/2) to that order. No other mode of a boundary
+    /// near the circle contributes at first order. A square with its sides
+    /// along the axes has −π²/60 = −0.164, the same square as a diamond
+    /// (corners on the axes) +0.164. From the contour, not the points: it
+    /// does not depend on how evenly the points fill the droplet (on the
+    /// points, counting each as δr², the seeded circle with ε = 0.05 read
+    /// 0.033), nor see the odd point a tip sheds as the extent does. One
+    /// droplet's measure; 0 where the contour encloses nothing. (2D: z = x + iy.)
+    pub fn mode4_amplitude(&self, centre: Vector) -> Real {
+        // Gauss–Legendre on [0, 1], exact for the degree-5 integrands.
+        const NODES: [(Real, Real); 3] = [
+            (0.112_701_665_379_258_3, 5.0 / 18.0),
+            (0.5, 8.0 / 18.0),
+            (0.887_298_334_620_741_7, 5.0 / 18.0),
+        ];
+        let (mut area, mut moment) = (0.0, 0.0);
+        for [p, q] in self.segments.iter().chain(&self.wall_segments) {
+            let (a, b) = (p - centre, q - centre);
+            let dy = b[1] - a[1];
+            for (t, w) in NODES {
+                let (x, y) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+                let (x2, y2) = (x * x, y * y);
+                area += w * x * dy;
+                // F with ∂F/∂x = x⁴ − 6x²y² + y⁴.
+                moment += w * x * (x2 * x2 / 5.0 - 2.0 * x2 * y2 + y2 * y2) * dy;
+            }
+        }
+        if area <= 0.0 {
+            return 0.0;
+        }
+        let r2 = area / std::f64::consts::PI;
+        moment / (std::f64::consts::PI * r2 * r2 * r2)
+    }
+}
+
 /// Measures the interface contour of the dispersed phase (2D only).
 ///
 /// * `positions`: fluid points of both phases, m; they should roughly fill

@@ -49,6 +49,10 @@ pub struct Observables {
     /// Extent of fluid 2 along y, m: for a droplet on the floor the contour's
     /// highest point above it, otherwise the point extent plus one spacing.
     pub height: Real,
+    /// The amplitude ε of the shape mode cos 4φ of fluid 2's contour about
+    /// its centroid ([`contour::Contour::mode4_amplitude`]): the square
+    /// droplet's Lamb mode.
+    pub mode4: Real,
     /// Hysing's circularity: perimeter of the area-equivalent circle over the
     /// interface perimeter (1 for a disc).
     pub circularity: Real,
@@ -94,6 +98,7 @@ impl Observables {
         );
         o.area = c2.area;
         o.continuous_area = c1.area;
+        o.mode4 = c2.mode4_amplitude(o.centroid);
         // A droplet that wets no floor shows 180°, a circle touching it at a
         // point. Its wetted length on the floor is that between the fitted
         // circles' feet (the contour's wall pieces reach about a spacing
@@ -156,6 +161,7 @@ impl Observables {
             V::Fluid2Area => self.area,
             V::Fluid2Width => self.width,
             V::Fluid2Height => self.height,
+            V::Fluid2Mode4 => self.mode4,
             V::Fluid2Circularity => self.circularity,
             V::Fluid2PressureJump if !self.pressure_jump.is_nan() => self.pressure_jump,
             V::Fluid1Area => self.continuous_area,
@@ -251,4 +257,67 @@ fn point_statistics(cloud: &PointCloud, volume: Real, spacing: Real) -> Observab
         o.height = hi[1] - lo[1] + spacing;
     }
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::Domain;
+
+    /// The contour of the points of a lattice of spacing `h` in the box
+    /// [−0.1, 0.1]², fluid 2 where `shape` (about the origin).
+    fn contour_of(h: Real, shape: impl Fn(Real, Real) -> bool) -> contour::Contour {
+        let n = (0.1 / h).round() as i64;
+        let (mut points, mut inside) = (Vec::new(), Vec::new());
+        for i in -n..n {
+            for j in -n..n {
+                let (x, y) = ((i as Real + 0.5) * h, (j as Real + 0.5) * h);
+                points.push(Vector::from([x, y]));
+                inside.push(shape(x, y));
+            }
+        }
+        let domain = Domain::new(Vector::from([-0.1, -0.1]), Vector::from([0.1, 0.1]));
+        contour::phase_contour(&points, &inside, &domain, h, CONTOUR_RADIUS * h)
+    }
+
+    #[test]
+    fn the_contours_fourth_moment_reads_the_mode_4_amplitude() {
+        // The square droplet's circle of equal area at 42 points per radius.
+        // (At 17, the square droplet's coarse spacing, a lattice disc itself
+        // reads 0.009: which lattice points fall inside has the lattice's
+        // fourfold symmetry.)
+        let (radius, h) = (0.0423, 0.001);
+        let mode = |n: Real, epsilon: Real| {
+            move |x: Real, y: Real| x.hypot(y) < radius * (1.0 + epsilon * (n * y.atan2(x)).cos())
+        };
+        let centre = Vector::zeros();
+        let circle = contour_of(h, mode(4.0, 0.0)).mode4_amplitude(centre);
+        assert!(circle.abs() < 1e-3, "a circle reads {circle}");
+        for epsilon in [0.05, -0.05, 0.2] {
+            let got = contour_of(h, mode(4.0, epsilon)).mode4_amplitude(centre);
+            // ε(1 + ε²) (measured within 1 %).
+            assert!(
+                (got / (epsilon * (1.0 + epsilon * epsilon)) - 1.0).abs() < 0.02,
+                "r = R(1 + {epsilon} cos 4φ) reads {got}"
+            );
+        }
+        // Other modes enter at second order only: mode 2 with 5ε²/4 (0.003),
+        // mode 8 not at all.
+        let two = contour_of(h, mode(2.0, 0.05)).mode4_amplitude(centre);
+        let eight = contour_of(h, mode(8.0, 0.05)).mode4_amplitude(centre);
+        assert!(
+            two.abs() < 4e-3 && eight.abs() < 1e-3,
+            "modes 2 and 8 read {two}, {eight}"
+        );
+        // The square, sides along the axes, and as a diamond (their corners
+        // rounded by the contour's kernel: 0.8 % low).
+        let side = 0.075;
+        let square = contour_of(h, |x, y| x.abs() < side / 2.0 && y.abs() < side / 2.0)
+            .mode4_amplitude(centre);
+        let diamond =
+            contour_of(h, |x, y| x.abs() + y.abs() < side / 2.0_f64.sqrt()).mode4_amplitude(centre);
+        let exact = std::f64::consts::PI.powi(2) / 60.0;
+        assert!((square + exact).abs() < 0.02 * exact, "square {square}");
+        assert!((diamond - exact).abs() < 0.02 * exact, "diamond {diamond}");
+    }
 }

@@ -309,6 +309,77 @@ mod tests {
         )
     }
 
+    /// What the measurement reads on exact caps of the sessile case's area at
+    /// the sweep's spacings, the cap's centre moved over the lattice by 0, ¼
+    /// and ½ spacing: (the largest |wetted length error| in %, the largest
+    /// |angle error| in degrees) for each angle.
+    fn lattice_scatter(spacing: Real, degrees: Real) -> (Real, Real) {
+        let theta = degrees.to_radians();
+        let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
+        let chord = 2.0 * radius * theta.sin();
+        let (mut length, mut angle) = (0.0_f64, 0.0_f64);
+        for offset in [0.0, 0.25, 0.5] {
+            let axis = 0.2 + offset * spacing;
+            let centre = Vector::from([axis, -radius * theta.cos()]);
+            let (nx, ny) = ((0.4 / spacing) as usize, (0.12 / spacing) as usize);
+            let (mut positions, mut inside) = (Vec::new(), Vec::new());
+            for i in 0..nx {
+                for j in 0..ny {
+                    let x =
+                        Vector::from([(i as Real + 0.5) * spacing, (j as Real + 0.5) * spacing]);
+                    positions.push(x);
+                    inside.push((x - centre).norm() <= radius);
+                }
+            }
+            let domain = crate::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
+            let contour = super::super::contour::phase_contour(
+                &positions,
+                &inside,
+                &domain,
+                spacing,
+                super::super::CONTOUR_RADIUS * spacing,
+            );
+            let c = floor_contact(
+                &contour,
+                0.0,
+                super::super::CONTACT_ANGLE_SKIP * spacing,
+                axis,
+            )
+            .unwrap_or_else(|| panic!("no contact at {degrees}°"));
+            length = length.max(100.0 * (c.wetted_length() / chord - 1.0).abs());
+            for a in [c.angles.0, c.angles.1] {
+                angle = angle.max((a.to_degrees() - degrees).abs());
+            }
+        }
+        (length, angle)
+    }
+
+    #[test]
+    fn at_the_sweeps_spacings_the_measurement_scatters_over_the_lattice_most_at_150_degrees() {
+        // Measured: at δr 0.004 the wetted length within 3.1 % (angles 1.7°)
+        // from 30 to 90°, 4.9 % (2.3°) at 120°, 8.5 % (3.5°) at 150°, whose
+        // chord is 8.6 spacings; at δr 0.003 within 1.7 % (1.8°) throughout.
+        // A droplet's wetted length at δr 0.004 is as exact as that.
+        for (spacing, bounds) in [
+            (
+                0.004,
+                [(3.5, 2.0), (3.5, 2.0), (3.5, 2.0), (5.5, 2.8), (9.5, 4.0)],
+            ),
+            (0.003, [(2.0, 2.5); 5]),
+        ] {
+            for (degrees, (length_bound, angle_bound)) in
+                [30.0, 60.0, 90.0, 120.0, 150.0].into_iter().zip(bounds)
+            {
+                let (length, angle) = lattice_scatter(spacing, degrees);
+                println!("δr {spacing}, {degrees}°: wetted length within {length:.2} %, angles within {angle:.2}°");
+                assert!(
+                    length < length_bound && angle < angle_bound,
+                    "δr {spacing}, {degrees}°: {length:.2} %, {angle:.2}°"
+                );
+            }
+        }
+    }
+
     #[test]
     fn caps_of_points_show_their_angle_within_a_few_degrees() {
         // A cap of the sessile case's area (0.06² m²) at δr = 0.002, on the
