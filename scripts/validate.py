@@ -309,6 +309,24 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8):
     return rows, t4, runs
 
 
+def amplitude_study(small_runs, spacings=(0.0025, 0.00125), amplitudes=(0.1, 0.15)):
+    """The small mode's period at larger amplitudes: how much of the square's
+    longer period (ε₄ = −0.157 at the start) is its amplitude. Rows of the
+    period's error against each amplitude's T₄, per spacing, with ε = 0.05
+    from `small_runs` (dr, wall, error)."""
+    errors = {(0.05, dr): error for dr, _, error in small_runs}
+    for amplitude in amplitudes:
+        _, _, runs = mode_droplet(spacings, amplitude)
+        errors.update({(amplitude, dr): error for dr, _, error in runs})
+    rows = []
+    for amplitude in (0.05, *amplitudes):
+        cells = [f"{errors[(amplitude, dr)]:+.1f} %" if (amplitude, dr) in errors else "–" for dr in spacings]
+        rows.append(f"| {amplitude:g} | {' | '.join(cells)} |")
+    header = (f"| ε | {' | '.join(f'δr = {dr:g}' for dr in spacings)} |\n"
+              f"|---|{'---|' * len(spacings)}")
+    return header + "\n" + "\n".join(rows)
+
+
 def lamb_cycle(t, y):
     """The first cycle of y(t) (the width along x, or the mode-4 amplitude):
     mode 4 turns the square into a diamond (y largest) at T4/2 and back (y
@@ -727,6 +745,8 @@ def main():
     sq, square_runs = square_droplet([0.0025] if QUICK else SQUARE_SPACINGS, () if QUICK else (0.3,))
     mode_rows, mode_t4, mode_runs = mode_droplet([0.0025] if QUICK else SQUARE_SPACINGS)
     square_cost_plot(square_runs, mode_runs)
+    amplitudes = amplitude_study(mode_runs) if not QUICK else ""
+
     sessile = sessile_sweep([0.004] if QUICK else [0.004, 0.003])
     spread, spread_equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
     g = guesses()
@@ -825,6 +845,13 @@ width (t = 0 the first extremum); ε₄ at the start and at each extremum
 | δr | points | steps | wall [s] | point-steps/s | period (ε₄) | period (width) | ε₄ at the start and the extrema | decay over the run | area change |
 |---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(mode_rows)}
+
+The same at larger amplitudes, the period (from ε₄) against each one's T₄:
+a larger mode oscillates more slowly, by about 1.4–2 ε² (the difference
+from ε = 0.05 at either spacing). At the square's ε₄ = 0.157 that is 3.5–5 %
+of its period, which a solver of Lamb's linear oscillation does not remove.
+
+{amplitudes}
 
 ## Sessile droplet, the static contact angle (cases.md, case 3; target: height and wetted length within 3 % of the cap of equal area, angles within 3°)
 
