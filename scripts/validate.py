@@ -343,11 +343,14 @@ def lamb_cycle(t, y):
 
 
 def square_droplet(spacings, boxes=(0.3,)):
-    """The first Lamb cycles at each resolution (box 0.2 m), then at the middle
-    resolution in larger boxes (cases.md: the period must not depend on it),
+    """The first Lamb cycles at each resolution (box 0.2 m), then at δr = 0.0025
+    in larger boxes (cases.md: the period must not depend on it),
     from the mode-4 amplitude and, for comparison, from the width."""
     rows, runs = [], []
-    plans = [(dr, 0.2) for dr in spacings] + [(spacings[len(spacings) // 2], b) for b in boxes]
+    # The larger boxes at δr = 0.0025, of which the square's side and place
+    # are whole numbers (at 0.00175 the lattice cuts the square differently
+    # in each box: its ε₄ starts at −0.161 and the period moves by 3 %).
+    plans = [(dr, 0.2) for dr in spacings] + [(0.0025, b) for b in boxes]
     for dr, box in plans:
         values = {"numerics.particle_spacing": dr}
         fmu = "square_droplet" if box == 0.2 else square_scene_fmu(box)
@@ -866,7 +869,11 @@ the interface contour (a circle over each half, centred above the centroid),
 not taken from the model. At 180° the cap has no wetted length: the column
 gives the measured one; a non-wetting droplet also rolls at the slightest
 push (nothing holds it in place on a flat wall), so it may end away from the
-box's middle.
+box's middle. How finely the measurement itself reads: on exact caps of
+points at these spacings, moved over the lattice by 0, ¼ and ½ spacing, the
+wetted length comes out within 8.5 % at 150° (its chord 8.6 spacings), 4.9 %
+at 120° and 3.1 % from 30 to 90° at δr 0.004, within 1.7 % at every angle at
+0.003 (unit test `at_the_sweeps_spacings_the_measurement_scatters_over_the_lattice_most_at_150_degrees`).
 
 | δr | θ_s | t [s] | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | kinetic energy [J/m] | note |
 |---|---|---|---|---|---|---|---|---|---|---|---|
