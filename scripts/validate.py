@@ -255,14 +255,22 @@ SQUARE_RADIUS = 0.075 / np.sqrt(np.pi)
 SQUARE_SPACINGS = (0.00375, 0.0025, 0.00175, 0.00125)
 
 
+def refined(t, y, i):
+    """The extremum at sample i of y(t): the vertex of the parabola through
+    the five samples around it, or the sample itself where that vertex falls
+    outside them."""
+    c = np.polyfit(t[i - 2:i + 3] - t[i], y[i - 2:i + 3], 2)
+    if c[0] != 0:
+        offset = -c[1] / (2 * c[0])
+        if t[i - 2] <= t[i] + offset <= t[i + 2]:
+            return t[i] + offset, np.polyval(c, offset)
+    return t[i], y[i]
+
+
 def extrema(t, y):
-    """Times and values of the local extrema of y(t) (a parabola through five samples)."""
-    out = []
-    for i in range(2, len(t) - 2):
-        if (y[i] >= y[i - 1] and y[i] > y[i + 1]) or (y[i] <= y[i - 1] and y[i] < y[i + 1]):
-            c = np.polyfit(t[i - 2:i + 3] - t[i], y[i - 2:i + 3], 2)
-            out.append((t[i] - c[1] / (2 * c[0]), np.polyval(c, -c[1] / (2 * c[0]))))
-    return out
+    """Times and values of the local extrema of y(t) (each refined)."""
+    return [refined(t, y, i) for i in range(2, len(t) - 2)
+            if (y[i] >= y[i - 1] and y[i] > y[i + 1]) or (y[i] <= y[i - 1] and y[i] < y[i + 1])]
 
 
 def period_of(t, y):
@@ -296,7 +304,10 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8):
             found, period = period_of(t, result["fluid2.mode4"])
             _, width_period = period_of(t, result["fluid2.width"])
             amplitudes = [result["fluid2.mode4"][0]] + [e[1] for e in found]
-            decay = abs(amplitudes[-1] / amplitudes[0])
+            # Half the swings between successive extrema (ε₄'s two signs are
+            # not read alike: the seeded rings, the lattice).
+            swings = [abs(b - a) / 2 for a, b in zip(amplitudes, amplitudes[1:])]
+            decay = swings[-1] / swings[0] if len(swings) > 1 else float("nan")
             area = result["fluid2.area"]
             rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                         f"{wall:.1f} | {rate(result, wall):.2e} | {period:.3f} ({100 * (period / t4 - 1):+.1f} %) | "
@@ -332,13 +343,11 @@ def lamb_cycle(t, y):
     mode 4 turns the square into a diamond (y largest) at T4/2 and back (y
     smallest) at T4. Returns (t of the first maximum, t of the first minimum
     after it), each refined by a parabola through five samples."""
-    def refined(mask, pick):
+    def at(mask, pick):
         k = np.flatnonzero(mask)[pick(y[mask])]
-        k = min(max(k, 2), len(t) - 3)
-        c = np.polyfit(t[k - 2:k + 3] - t[k], y[k - 2:k + 3], 2)
-        return t[k] - c[1] / (2 * c[0]) if c[0] != 0 else t[k]
-    t_max = refined((t > 0.3) & (t < 1.0), np.argmax)
-    t_min = refined((t > t_max) & (t < t_max + 1.0), np.argmin)
+        return refined(t, y, min(max(k, 2), len(t) - 3))[0]
+    t_max = at((t > 0.3) & (t < 1.0), np.argmax)
+    t_min = at((t > t_max) & (t < t_max + 1.0), np.argmin)
     return t_max, t_min
 
 
@@ -359,7 +368,7 @@ def square_droplet(spacings, boxes=(0.3,)):
             shutil.rmtree(fmu.parent, ignore_errors=True)
         label = f"| {dr:g} | {box:g} |"
         if result is None:
-            rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | – | – | stopped: {why} |")
+            rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | – | – | stopped: {reason(why)} |")
             continue
         reached = stopped_early(result, 2.6)
         if reached is not None or isinstance(why, str):
@@ -842,16 +851,18 @@ alone. Here the droplet starts as the circle of the square's area with the
 mode r = R (1 + 0.05 cos 4φ) (`circle.mode` in a scene; conforming rings
 stretched by it), T₄ = {mode_t4:.4f} s for its equal-area radius. Period:
 twice the mean spacing of the extrema of ε₄ and, for comparison, of the
-width (t = 0 the first extremum); ε₄ at the start and at each extremum
-(the physical viscous decay is of order n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per period).
+width (t = 0 the first extremum); ε₄ at the start and at each extremum; the
+decay of half the swing between successive extrema from the first to the
+last (the physical viscous decay is of order n²ν₂/R² ≈ 0.01 s⁻¹, 1–2 % per
+period).
 
 | δr | points | steps | wall [s] | point-steps/s | period (ε₄) | period (width) | ε₄ at the start and the extrema | decay over the run | area change |
 |---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(mode_rows)}
 
 The same at larger amplitudes, the period (from ε₄) against each one's T₄:
-a larger mode oscillates more slowly, by about 1.4–2 ε² (the difference
-from ε = 0.05 at either spacing). At the square's ε₄ = 0.157 that is 3.5–5 %
+a larger mode oscillates more slowly, by about 1.3–2.2 ε² (the difference
+from ε = 0.05 at either spacing). At the square's ε₄ = 0.157 that is 3–5 %
 of its period, which a solver of Lamb's linear oscillation does not remove.
 
 {amplitudes}

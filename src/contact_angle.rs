@@ -536,7 +536,7 @@ mod tests {
         let line = |points| TripleLine { points };
         let x = Vector::from([0.1, 0.01]);
         // Both ends on the floor: the nearer one's mirror only.
-        let floor = line(vec![on_wall(0.09, 0.0, 90.0), on_wall(0.2, 0.0, 90.0)]);
+        let floor = line(vec![on_wall(0.2, 0.0, 90.0), on_wall(0.09, 0.0, 90.0)]);
         let mirrors = floor.mirrors_near(x, 0.5);
         assert_eq!(mirrors.len(), 1);
         assert_eq!(mirrors[0].point, Vector::from([0.09, 0.0]));

@@ -114,7 +114,9 @@ impl Contour {
     /// does not depend on how evenly the points fill the droplet (on the
     /// points, counting each as δr², the seeded circle with ε = 0.05 read
     /// 0.033), nor see the odd point a tip sheds as the extent does. One
-    /// droplet's measure; 0 where the contour encloses nothing. (2D: z = x + iy.)
+    /// droplet's measure; 0 where the contour encloses nothing. A region cut
+    /// by a periodic side is not closed by these pieces: there it means
+    /// nothing. (2D: z = x + iy.)
     pub fn mode4_amplitude(&self, centre: Vector) -> Real {
         // Gauss–Legendre on [0, 1], exact for the degree-5 integrands.
         const NODES: [(Real, Real); 3] = [
