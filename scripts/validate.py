@@ -13,6 +13,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from pathlib import Path
 
 import matplotlib
@@ -86,6 +87,17 @@ def run_to_end(scene, stop, interval, values):
 def reason(why):
     """The unit's log line saying why a run stopped, or "stopped" without one."""
     return why if isinstance(why, str) else "stopped"
+
+
+def area_change(result):
+    """The largest change of fluid 2's area over a run, % of the first."""
+    area = result["fluid2.area"]
+    return 100 * np.abs(area / area[0] - 1).max()
+
+
+def scene_spacing(scene):
+    """The point spacing a scene file in cases/ sets, m."""
+    return tomllib.loads((ROOT / "cases" / f"{scene}.toml").read_text())["numerics"]["particle_spacing"]
 
 
 def stopped_early(result, stop):
@@ -308,12 +320,11 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8):
             # not read alike: the seeded rings, the lattice).
             swings = [abs(b - a) / 2 for a, b in zip(amplitudes, amplitudes[1:])]
             decay = swings[-1] / swings[0] if len(swings) > 1 else float("nan")
-            area = result["fluid2.area"]
             rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                         f"{wall:.1f} | {rate(result, wall):.2e} | {period:.3f} ({100 * (period / t4 - 1):+.1f} %) | "
                         f"{width_period:.3f} ({100 * (width_period / t4 - 1):+.1f} %) | "
                         f"{' / '.join(f'{a:+.4f}' for a in amplitudes)} | {100 * (1 - decay):.1f} % | "
-                        f"{100 * np.abs(area / area[0] - 1).max():.2f} % |")
+                        f"{area_change(result):.2f} % |")
             runs.append((dr, wall, 100 * (period / t4 - 1)))
     finally:
         shutil.rmtree(fmu.parent, ignore_errors=True)
@@ -380,15 +391,12 @@ def square_droplet(spacings, boxes=(0.3,)):
         t_max, t_min = lamb_cycle(t, mode4)
         found, period = period_of(t, mode4)
         w_max, w_min = lamb_cycle(t, result["fluid2.width"])
-        area = result["fluid2.area"]
-        area_change = 100 * np.abs(area / area[0] - 1).max()
-
         def error(value):
             return f"{value:.3f} ({100 * (value - T4) / T4:+.1f} %)"
         rows.append(f"{label} {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                     f"{wall:.1f} | {rate(result, wall):.2e} | {error(2 * t_max)} | {error(t_min)} | {error(period)} | "
                     f"{' / '.join(f'{a:+.3f}' for a in [mode4[0]] + [e[1] for e in found])} | "
-                    f"{2 * w_max:.3f} / {w_min:.3f} | {area_change:.2f} % | |")
+                    f"{2 * w_max:.3f} / {w_min:.3f} | {area_change(result):.2f} % | |")
         runs.append((dr, box, result, wall, 100 * (period - T4) / T4))
     fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for dr, box, result, *_ in runs:
@@ -552,7 +560,7 @@ def spreading(equilibrium_spacings):
             shutil.rmtree(vtk, ignore_errors=True)
             continue
         drop = sessile_drop(result["fluid2.area"][0], 60.0, **WATER)
-        length, angle = as_measured(drop, skip=2 * dr)
+        length, angle = as_measured(drop, spacing=dr)
         last = {name: result[name][-1] for name in result.dtype.names}
         h_error = 100 * (last["fluid2.height"] / drop.height - 1)
         l_error = 100 * (last["fluid2.wetted_length"] / length - 1)
@@ -593,8 +601,8 @@ def spreading(equilibrium_spacings):
                                label=f"Young–Laplace {theta:g}°")
                 row[1].axhline(drop.height * 1000, color="k", ls=style, lw=0.8)
                 if theta == 60.0:
-                    spacing = 0.0002  # the scene's
-                    row[0].axhline(as_measured(drop, 2 * spacing)[0] * 1000, color="0.5", ls=style, lw=0.8,
+                    measured = as_measured(drop, scene_spacing("droplet_spreading_2mm"))[0]
+                    row[0].axhline(measured * 1000, color="0.5", ls=style, lw=0.8,
                                    label="Young–Laplace 60°, wetted length as the unit measures it")
         row[0].legend(fontsize=7)
     fig.tight_layout()
@@ -640,10 +648,8 @@ def hard_cases():
             reached = "–" if result is None else f"{result['time'][-1]:.3f}"
             rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason(why).split(': ', 1)[-1]} |")
             return
-        area = result["fluid2.area"]
-        area_change = 100 * np.abs(area / area[0] - 1).max()
         rows.append(f"| {name} | completed, {int(result['solver.steps'][-1])} steps | {wall:.0f} | "
-                    f"area within {area_change:.2f} %; {check(result)} |")
+                    f"area within {area_change(result):.2f} %; {check(result)} |")
 
     def droplet(result):
         late = result["time"] >= result["time"][-1] / 2

@@ -107,15 +107,21 @@ def sessile_drop(area, theta_degrees, sigma, delta_rho, g):
                        apex_curvature=b / scale, x=xs * scale, y=(z_w - zs) * scale)
 
 
-def as_measured(drop, skip):
+# The contour's height over the wall below which the unit's contact-angle fit
+# leaves it out, in spacings (CONTACT_ANGLE_SKIP of src/observables/mod.rs).
+CONTACT_ANGLE_SKIP = 2.0
+
+
+def as_measured(drop, spacing):
     """The wetted length (m) and contact angle (degrees) that the unit's
-    outputs read on this profile: the measurement of
-    src/observables/wetting.rs (a circle through each half of the contour
-    above `skip` over the wall, its centre on the droplet's axis, met with
-    the wall). On a circular cap they are the cap's own; on a drop that
-    gravity flattens the circle reads the half's mean bend, not the bend at
-    the wall (the 2 mm water drop at 60°: 52.0° and a wetted length 3.5 %
-    longer)."""
+    outputs read on this profile at its point spacing `spacing` (m): the
+    measurement of src/observables/wetting.rs (a circle through each half of
+    the contour above CONTACT_ANGLE_SKIP spacings over the wall, its centre on
+    the droplet's axis, met with the wall). On a circular cap they are the
+    cap's own; on a drop that gravity flattens the circle reads the half's
+    mean bend, not the bend at the wall (the 2 mm water drop at 60°: 52.0° and
+    a wetted length 3.5 % longer)."""
+    skip = CONTACT_ANGLE_SKIP * spacing
     keep = np.asarray(drop.y) >= skip
     x, y = np.asarray(drop.x)[keep], np.asarray(drop.y)[keep]
     # (x − 0)² + y² = 2 y y_c + (R² − y_c²): linear in y_c and R² − y_c².

@@ -103,7 +103,7 @@ impl Contour {
     /// The amplitude ε of the shape mode cos 4φ of the region the contour
     /// bounds (with the box sides it wets), about `centre`: the real part of
     /// its fourth complex moment ∫ (z − z_c)⁴ dA over πR⁶, R the radius of
-    /// equal area (πR² = ∫ dA), both by Green's theorem over the boundary
+    /// the contour's area, the moment by Green's theorem over the boundary
     /// (∫ f dA = ∮ F dy with ∂F/∂x = f, exact on each straight segment by
     /// three-point Gauss quadrature). For the boundary r = r₀(1 + ε cos 4φ)
     /// it is ε(1 + ε²): the moment is ∫ r⁶/6 e^{4iφ} dφ = πεr₀⁶(1 + 5ε²/2)
@@ -124,22 +124,21 @@ impl Contour {
             (0.5, 8.0 / 18.0),
             (0.887_298_334_620_741_7, 5.0 / 18.0),
         ];
-        let (mut area, mut moment) = (0.0, 0.0);
+        if self.area <= 0.0 {
+            return 0.0;
+        }
+        let mut moment = 0.0;
         for [p, q] in self.segments.iter().chain(&self.wall_segments) {
             let (a, b) = (p - centre, q - centre);
             let dy = b[1] - a[1];
             for (t, w) in NODES {
                 let (x, y) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
                 let (x2, y2) = (x * x, y * y);
-                area += w * x * dy;
                 // F with ∂F/∂x = x⁴ − 6x²y² + y⁴.
                 moment += w * x * (x2 * x2 / 5.0 - 2.0 * x2 * y2 + y2 * y2) * dy;
             }
         }
-        if area <= 0.0 {
-            return 0.0;
-        }
-        let r2 = area / std::f64::consts::PI;
+        let r2 = self.area / std::f64::consts::PI;
         moment / (std::f64::consts::PI * r2 * r2 * r2)
     }
 }
@@ -982,6 +981,56 @@ mod tests {
             let e = circle_errors(80, ratio, false);
             assert!((e.perimeter_mean - documented).abs() < 0.3e-2);
         }
+    }
+
+    /// The contour of a lattice of spacing `h` in the box [−0.1, 0.1]², fluid 2
+    /// where `shape` (about the origin).
+    fn lattice_contour(h: Real, shape: impl Fn(Real, Real) -> bool) -> Contour {
+        let d = Domain::new(xy(-0.1, -0.1), xy(0.1, 0.1));
+        let pts = lattice(&d, h);
+        let inside: Vec<bool> = pts.iter().map(|p| shape(p[0], p[1])).collect();
+        phase_contour(&pts, &inside, &d, h, crate::observables::CONTOUR_RADIUS * h)
+    }
+
+    #[test]
+    fn the_contours_fourth_moment_reads_the_mode_4_amplitude() {
+        // The square droplet's circle of equal area at 42 points per radius.
+        // (At 17, the square droplet's coarse spacing, a lattice disc itself
+        // reads 0.009: which lattice points fall inside has the lattice's
+        // fourfold symmetry.)
+        let (radius, h) = (0.0423, 0.001);
+        let mode = |n: Real, epsilon: Real| {
+            move |x: Real, y: Real| x.hypot(y) < radius * (1.0 + epsilon * (n * y.atan2(x)).cos())
+        };
+        let centre = Vector::zeros();
+        let circle = lattice_contour(h, mode(4.0, 0.0)).mode4_amplitude(centre);
+        assert!(circle.abs() < 1e-3, "a circle reads {circle}");
+        for epsilon in [0.05, -0.05, 0.2] {
+            let got = lattice_contour(h, mode(4.0, epsilon)).mode4_amplitude(centre);
+            // ε(1 + ε²) (measured within 1 %).
+            assert!(
+                (got / (epsilon * (1.0 + epsilon * epsilon)) - 1.0).abs() < 0.02,
+                "r = R(1 + {epsilon} cos 4φ) reads {got}"
+            );
+        }
+        // Other modes enter at second order only: mode 2 with 5ε²/4 (0.003),
+        // mode 8 not at all.
+        let two = lattice_contour(h, mode(2.0, 0.05)).mode4_amplitude(centre);
+        let eight = lattice_contour(h, mode(8.0, 0.05)).mode4_amplitude(centre);
+        assert!(
+            two.abs() < 4e-3 && eight.abs() < 1e-3,
+            "modes 2 and 8 read {two}, {eight}"
+        );
+        // The square, sides along the axes, and as a diamond (their corners
+        // rounded by the contour's kernel: 0.8 % low).
+        let side = 0.075;
+        let square = lattice_contour(h, |x, y| x.abs() < side / 2.0 && y.abs() < side / 2.0)
+            .mode4_amplitude(centre);
+        let diamond = lattice_contour(h, |x, y| x.abs() + y.abs() < side / 2.0_f64.sqrt())
+            .mode4_amplitude(centre);
+        let exact = std::f64::consts::PI.powi(2) / 60.0;
+        assert!((square + exact).abs() < 0.02 * exact, "square {square}");
+        assert!((diamond - exact).abs() < 0.02 * exact, "diamond {diamond}");
     }
 
     #[test]

@@ -286,9 +286,9 @@ mod tests {
 
     /// Points on a lattice of spacing δr in [0, 0.4] × [0, 0.12], fluid 2
     /// inside the cap of angle θ and radius R whose base is centred on the
-    /// floor at x = 0.2; its contour, as the observables measure it.
-    fn lattice_cap(theta: Real, radius: Real, spacing: Real) -> Contour {
-        let centre = Vector::from([0.2, -radius * theta.cos()]);
+    /// floor at x = `axis`; its contour, as the observables measure it.
+    fn lattice_cap(theta: Real, radius: Real, spacing: Real, axis: Real) -> Contour {
+        let centre = Vector::from([axis, -radius * theta.cos()]);
         let (nx, ny) = ((0.4 / spacing) as usize, (0.12 / spacing) as usize);
         let mut positions = Vec::new();
         let mut inside = Vec::new();
@@ -320,25 +320,7 @@ mod tests {
         let (mut length, mut angle) = (0.0_f64, 0.0_f64);
         for offset in [0.0, 0.25, 0.5] {
             let axis = 0.2 + offset * spacing;
-            let centre = Vector::from([axis, -radius * theta.cos()]);
-            let (nx, ny) = ((0.4 / spacing) as usize, (0.12 / spacing) as usize);
-            let (mut positions, mut inside) = (Vec::new(), Vec::new());
-            for i in 0..nx {
-                for j in 0..ny {
-                    let x =
-                        Vector::from([(i as Real + 0.5) * spacing, (j as Real + 0.5) * spacing]);
-                    positions.push(x);
-                    inside.push((x - centre).norm() <= radius);
-                }
-            }
-            let domain = crate::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
-            let contour = super::super::contour::phase_contour(
-                &positions,
-                &inside,
-                &domain,
-                spacing,
-                super::super::CONTOUR_RADIUS * spacing,
-            );
+            let contour = lattice_cap(theta, radius, spacing, axis);
             let c = floor_contact(
                 &contour,
                 0.0,
@@ -389,7 +371,7 @@ mod tests {
         for degrees in [30.0_f64, 60.0, 90.0, 120.0, 150.0] {
             let theta = degrees.to_radians();
             let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
-            let contour = lattice_cap(theta, radius, spacing);
+            let contour = lattice_cap(theta, radius, spacing, 0.2);
             let (left, right) = floor_contact(
                 &contour,
                 0.0,

@@ -110,7 +110,7 @@ def test_the_2mm_drop_spreads_by_its_configuration_to_the_young_laplace_drop():
     assert heights["st"] == pytest.approx(neutral.height, rel=0.05)
     wetting = sessile_drop(area, 60.0, 0.0728, 998.8, 9.81)
     assert heights["st+dca"] == pytest.approx(wetting.height, rel=0.05)
-    length, _ = as_measured(wetting, skip=2 * dr)
+    length, _ = as_measured(wetting, spacing=dr)
     assert final["st+dca"]["fluid2.wetted_length"] == pytest.approx(length, rel=0.06)
 
 

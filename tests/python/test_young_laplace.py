@@ -60,10 +60,10 @@ def test_the_2mm_drop_satisfies_the_profiles_first_integral(theta):
 def test_the_units_measurement_reads_a_cap_exactly_and_a_flattened_drop_flatter(theta):
     # Without gravity the circle through the half profile is the cap itself.
     cap = sessile_drop(0.0036, theta, sigma=0.02361, delta_rho=796.88, g=0.0)
-    length, angle = as_measured(cap, skip=0.008)
+    length, angle = as_measured(cap, spacing=0.004)
     assert length == pytest.approx(cap.wetted_length, rel=1e-6)
     assert angle == pytest.approx(theta, abs=1e-6)
     # The 2 mm water drop: the half's mean bend is gentler than at the wall.
     drop = sessile_drop(0.5 * math.pi * 0.002 ** 2, theta, 0.0728, 998.8, 9.81)
-    length, angle = as_measured(drop, skip=0.0004)
+    length, angle = as_measured(drop, spacing=0.0002)
     assert angle < theta - 3.0 and length > drop.wetted_length * 1.02
