@@ -450,6 +450,11 @@ def cap(theta_degrees, area=0.0036):
 # (At 180° a longer run does not settle: at δr 0.003 it rocks between 164°
 # and 180° through 40 s, rolling away.)
 SESSILE_STOP = {30.0: 40.0}
+# The sweep's table also gives the range of the angles and of the wetted
+# length over the last seconds of each run: a droplet at rest shows a range
+# of a few tenths of a degree, the 180° droplet's bounce on the floor its
+# whole swing (an end-time reading is one phase of it).
+SESSILE_WINDOW = 5.0
 
 
 def sessile_sweep(spacings, default_stop=20.0):
@@ -472,7 +477,7 @@ def sessile_sweep(spacings, default_stop=20.0):
                 "output.vtk_dir": vtk, "output.vtk_interval": stop}))
             label = f"| {dr:g} | {angle:g}° | {stop:g} |"
             if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
-                rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | {reason(why)} |")
+                rows.append(f"{label} – | – | {wall:.1f} | – | – | – | – | – | – | {reason(why)} |")
                 shutil.rmtree(vtk, ignore_errors=True)
                 continue
             _, height, length = cap(angle)
@@ -480,9 +485,14 @@ def sessile_sweep(spacings, default_stop=20.0):
             h_error = 100 * (last["fluid2.height"] / height - 1)
             l_text = (f"{last['fluid2.wetted_length'] * 1000:.1f} mm" if length < 1e-9
                       else f"{100 * (last['fluid2.wetted_length'] / length - 1):+.2f} %")
+            late = result["time"] >= stop - SESSILE_WINDOW - 1e-9
+            angles = np.concatenate([result["fluid2.contact_angle_left"][late],
+                                     result["fluid2.contact_angle_right"][late]])
+            wetted = result["fluid2.wetted_length"][late] * 1000
             rows.append(f"{label} {int(last['solver.points'])} | {int(last['solver.steps'])} | {wall:.1f} | "
                         f"{rate(result, wall):.2e} | {h_error:+.2f} % | {l_text} | "
                         f"{last['fluid2.contact_angle_left']:.1f}° / {last['fluid2.contact_angle_right']:.1f}° | "
+                        f"{angles.min():.1f}–{angles.max():.1f}° / {wetted.min():.1f}–{wetted.max():.1f} mm | "
                         f"{last['kinetic_energy']:.1e} | {'μ₂ = 0.5 Pa·s' if viscosity != 0.2 else ''} |")
             if dr == spacings[-1]:
                 shapes[angle] = (*last_points(vtk), last["fluid2.centroid_x"])
@@ -886,14 +896,19 @@ the interface contour (a circle over each half, centred above the centroid),
 not taken from the model. At 180° the cap has no wetted length: the column
 gives the measured one; a non-wetting droplet also rolls at the slightest
 push (nothing holds it in place on a flat wall), so it may end away from the
-box's middle. How finely the measurement itself reads: on exact caps of
+box's middle. The column "last {SESSILE_WINDOW:g} s" gives the range of
+both angles and of the wetted length over the run's last seconds: at rest a
+0.1–0.7° from 30° to 90°, 1.3–2.1° at 120° and 150° (their wetted
+length still moving by 1.3–2.2 mm); at 180° the droplet bounces on the floor at both
+spacings (it lifts clear and is drawn back, docs/method.md), and the
+end-time reading is one phase of that. How finely the measurement itself reads: on exact caps of
 points at these spacings, moved over the lattice by 0, ¼ and ½ spacing, the
 wetted length comes out within 8.5 % at 150° (its chord 8.6 spacings), 4.9 %
 at 120° and 3.1 % from 30 to 90° at δr 0.004, within 1.7 % at every angle at
 0.003 (unit test `at_the_sweeps_spacings_the_measurement_scatters_over_the_lattice_most_at_150_degrees`).
 
-| δr | θ_s | t [s] | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | kinetic energy [J/m] | note |
-|---|---|---|---|---|---|---|---|---|---|---|---|
+| δr | θ_s | t [s] | points | steps | wall [s] | point-steps/s | height | wetted length | angles left / right | last {SESSILE_WINDOW:g} s: angles / wetted length | kinetic energy [J/m] | note |
+|---|---|---|---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(sessile)}
 
 ![sessile shapes](validation/sessile_shapes.png)
