@@ -19,6 +19,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 from fmpy import simulate_fmu
+from scipy.spatial import Voronoi
 
 from young_laplace import as_measured, cap_radius, sessile_drop
 
@@ -120,6 +121,41 @@ def last_points(directory):
     points = np.array(arrays[0].split(), float).reshape(-1, 3)
     phase = np.array(arrays[4].split(), int)
     return points, phase
+
+
+def frames(directory):
+    """(positions, phases) of every ParaView file in `directory`, in order."""
+    for path in sorted(Path(directory).glob("*.vtp")):
+        arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", path.read_text(), re.S)
+        yield np.array(arrays[0].split(), float).reshape(-1, 3)[:, :2], np.array(arrays[4].split(), int)
+
+
+def cell_area(points, phase, box):
+    """The area fluid 2's points stand for: the sum of their Voronoi cells,
+    the points mirrored through the four sides of the box (`box` = (min,
+    max)) to close the cells at its walls. It does not depend on how the
+    points lie, which the contour's area does, by up to a few per cent at 8
+    points across (docs/method.md)."""
+    (x0, y0), (x1, y1) = box
+    images = [points]
+    for axis, low, high in ((0, x0, x1), (1, y0, y1)):
+        for wall in (low, high):
+            image = points.copy()
+            image[:, axis] = 2 * wall - image[:, axis]
+            images.append(image)
+    voronoi = Voronoi(np.vstack(images))
+    total = 0.0
+    for i in np.flatnonzero(phase == 2):
+        cell = voronoi.vertices[voronoi.regions[voronoi.point_region[i]]]
+        x, y = cell[:, 0], cell[:, 1]
+        total += 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
+    return total
+
+
+def scene_box(scene):
+    """The domain box of a scene file in cases/ (its walls in every scene)."""
+    domain = tomllib.loads((ROOT / "cases" / f"{scene}.toml").read_text())["domain"]
+    return domain["min"], domain["max"]
 
 
 def reference_series(name):
@@ -647,19 +683,30 @@ def spreading(equilibrium_spacings):
     return rows, equilibrium
 
 
+# Snapshots of the points per hard case, for the area of their Voronoi cells.
+HARD_FRAMES = 40
+
+
 def hard_cases():
     """cases.md, "Stability under hard cases": each completes with the
     invariants or is stopped by the unit with the reason logged."""
     rows = []
 
     def row(name, scene, stop, interval, values, check):
-        result, wall, why = run_to_end(scene, stop, interval, values)
+        # The points every 1/HARD_FRAMES of the run, for the area of their cells.
+        vtk = tempfile.mkdtemp(prefix="mpldd-hard-")
+        result, wall, why = run_to_end(scene, stop, interval, dict(values, **{
+            "output.vtk_dir": vtk, "output.vtk_interval": stop / HARD_FRAMES}))
         if result is None or stopped_early(result, stop) is not None or isinstance(why, str):
             reached = "–" if result is None else f"{result['time'][-1]:.3f}"
             rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason(why).split(': ', 1)[-1]} |")
+            shutil.rmtree(vtk, ignore_errors=True)
             return
+        cells = np.array([cell_area(points, phase, scene_box(scene)) for points, phase in frames(vtk)])
+        shutil.rmtree(vtk, ignore_errors=True)
         rows.append(f"| {name} | completed, {int(result['solver.steps'][-1])} steps | {wall:.0f} | "
-                    f"area within {area_change(result):.2f} %; {check(result)} |")
+                    f"area within {100 * np.abs(cells / cells[0] - 1).max():.2f} % by the cells, "
+                    f"{area_change(result):.2f} % by the contour; {check(result)} |")
 
     def droplet(result):
         late = result["time"] >= result["time"][-1] / 2
@@ -961,7 +1008,13 @@ unit (fmi2Error for a run gone unstable, fmi2Discard for a solve that did not
 converge) with the log line quoted. The unit itself checks every step for
 non-finite values and points leaving the box, and every 64 steps and at each
 communication point the mechanical energy budget (docs/method.md, "Energy
-budget").
+budget"). The dispersed phase's area is given two ways: by the Voronoi cells
+of its points (mirrored through the box's walls; {HARD_FRAMES} snapshots a
+run), the area the points stand for, which does not depend on how they lie;
+and by its contour (`fluid2.area`), whose own error depends on the shape at
+coarse spacings: on the lattice it reads the square of 8 points across 3.0 %
+low, and flattened, the same points higher (docs/method.md, "Walls that the
+interface meets").
 
 | case | outcome | wall [s] | invariants / reason |
 |---|---|---|---|
