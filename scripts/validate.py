@@ -732,6 +732,11 @@ def hard_cases():
         {"numerics.particle_spacing": 0.04, "sigma": 245.0}, bubble)
     row("Hysing case 1, one communication step of 1 s, δr = 0.04", "rising_bubble", 3.0, 1.0,
         {"numerics.particle_spacing": 0.04}, bubble)
+    # The same at the spacing where case 1 meets its targets.
+    row("Hysing case 1 with σ × 10 (245), δr = 0.02", "rising_bubble", 3.0, 0.01,
+        {"numerics.particle_spacing": 0.02, "sigma": 245.0}, bubble)
+    row("Hysing case 1, one communication step of 1 s, δr = 0.02", "rising_bubble", 3.0, 1.0,
+        {"numerics.particle_spacing": 0.02}, bubble)
 
     def square(result):
         return f"width {result['fluid2.width'].min():.4f}–{result['fluid2.width'].max():.4f} m"
