@@ -19,8 +19,8 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 from fmpy import simulate_fmu
-from scipy.spatial import Voronoi
 
+from point_area import cell_area
 from young_laplace import as_measured, cap_radius, sessile_drop
 
 matplotlib.use("Agg")
@@ -128,28 +128,6 @@ def frames(directory):
     for path in sorted(Path(directory).glob("*.vtp")):
         arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", path.read_text(), re.S)
         yield np.array(arrays[0].split(), float).reshape(-1, 3)[:, :2], np.array(arrays[4].split(), int)
-
-
-def cell_area(points, phase, box):
-    """The area fluid 2's points stand for: the sum of their Voronoi cells,
-    the points mirrored through the four sides of the box (`box` = (min,
-    max)) to close the cells at its walls. It does not depend on how the
-    points lie, which the contour's area does, by up to a few per cent at 8
-    points across (docs/method.md)."""
-    (x0, y0), (x1, y1) = box
-    images = [points]
-    for axis, low, high in ((0, x0, x1), (1, y0, y1)):
-        for wall in (low, high):
-            image = points.copy()
-            image[:, axis] = 2 * wall - image[:, axis]
-            images.append(image)
-    voronoi = Voronoi(np.vstack(images))
-    total = 0.0
-    for i in np.flatnonzero(phase == 2):
-        cell = voronoi.vertices[voronoi.regions[voronoi.point_region[i]]]
-        x, y = cell[:, 0], cell[:, 1]
-        total += 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
-    return total
 
 
 def scene_box(scene):
