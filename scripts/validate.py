@@ -113,21 +113,22 @@ def rate(result, wall):
     return result["solver.points"][-1] * result["solver.steps"][-1] / wall
 
 
+def read_points(path):
+    """Positions (n, 3) and phases of the points in one of the unit's ParaView files."""
+    arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", Path(path).read_text(), re.S)
+    return np.array(arrays[0].split(), float).reshape(-1, 3), np.array(arrays[4].split(), int)
+
+
 def last_points(directory):
     """Positions and phases of the last ParaView file in `directory`."""
-    files = sorted(Path(directory).glob("*.vtp"))
-    text = files[-1].read_text()
-    arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", text, re.S)
-    points = np.array(arrays[0].split(), float).reshape(-1, 3)
-    phase = np.array(arrays[4].split(), int)
-    return points, phase
+    return read_points(sorted(Path(directory).glob("*.vtp"))[-1])
 
 
 def frames(directory):
-    """(positions, phases) of every ParaView file in `directory`, in order."""
+    """(positions (n, 2), phases) of every ParaView file in `directory`, in order."""
     for path in sorted(Path(directory).glob("*.vtp")):
-        arrays = re.findall(r"<DataArray[^>]*>(.*?)</DataArray>", path.read_text(), re.S)
-        yield np.array(arrays[0].split(), float).reshape(-1, 3)[:, :2], np.array(arrays[4].split(), int)
+        points, phase = read_points(path)
+        yield points[:, :2], phase
 
 
 def scene_box(scene):
@@ -466,8 +467,8 @@ def cap(theta_degrees, area=0.0036):
 SESSILE_STOP = {30.0: 40.0}
 # The sweep's table also gives the range of the angles and of the wetted
 # length over the last seconds of each run: a droplet at rest shows a range
-# of a few tenths of a degree, the 180° droplet's bounce on the floor its
-# whole swing (an end-time reading is one phase of it).
+# of 0.1–2°, the 180° droplet's bounce on the floor its whole swing (an
+# end-time reading is one phase of it).
 SESSILE_WINDOW = 5.0
 
 
@@ -927,7 +928,7 @@ not taken from the model. At 180° the cap has no wetted length: the column
 gives the measured one; a non-wetting droplet also rolls at the slightest
 push (nothing holds it in place on a flat wall), so it may end away from the
 box's middle. The column "last {SESSILE_WINDOW:g} s" gives the range of
-both angles and of the wetted length over the run's last seconds: at rest a
+both angles and of the wetted length over the run's last seconds: at rest
 0.1–0.7° from 30° to 90°, 1.3–2.1° at 120° and 150° (their wetted
 length still moving by 1.3–2.2 mm); at 180° the droplet bounces on the floor at both
 spacings (it lifts clear and is drawn back, docs/method.md), and the
