@@ -90,15 +90,25 @@ def reason(why):
     return why if isinstance(why, str) else "stopped"
 
 
+def largest_change(series):
+    """The largest change of a series from its first value, % of it."""
+    series = np.asarray(series)
+    return 100 * np.abs(series / series[0] - 1).max()
+
+
 def area_change(result):
-    """The largest change of fluid 2's area over a run, % of the first."""
-    area = result["fluid2.area"]
-    return 100 * np.abs(area / area[0] - 1).max()
+    """The largest change of fluid 2's (contour) area over a run, % of the first."""
+    return largest_change(result["fluid2.area"])
+
+
+def scene_file(scene):
+    """A scene file in cases/, parsed."""
+    return tomllib.loads((ROOT / "cases" / f"{scene}.toml").read_text())
 
 
 def scene_spacing(scene):
     """The point spacing a scene file in cases/ sets, m."""
-    return tomllib.loads((ROOT / "cases" / f"{scene}.toml").read_text())["numerics"]["particle_spacing"]
+    return scene_file(scene)["numerics"]["particle_spacing"]
 
 
 def stopped_early(result, stop):
@@ -133,7 +143,7 @@ def frames(directory):
 
 def scene_box(scene):
     """The domain box of a scene file in cases/ (its walls in every scene)."""
-    domain = tomllib.loads((ROOT / "cases" / f"{scene}.toml").read_text())["domain"]
+    domain = scene_file(scene)["domain"]
     return domain["min"], domain["max"]
 
 
@@ -681,10 +691,11 @@ def hard_cases():
             rows.append(f"| {name} | stopped (t = {reached} s) | {wall:.0f} | {reason(why).split(': ', 1)[-1]} |")
             shutil.rmtree(vtk, ignore_errors=True)
             return
-        cells = np.array([cell_area(points, phase, scene_box(scene)) for points, phase in frames(vtk)])
+        box = scene_box(scene)
+        cells = [cell_area(points, phase, box) for points, phase in frames(vtk)]
         shutil.rmtree(vtk, ignore_errors=True)
         rows.append(f"| {name} | completed, {int(result['solver.steps'][-1])} steps | {wall:.0f} | "
-                    f"area within {100 * np.abs(cells / cells[0] - 1).max():.2f} % by the cells, "
+                    f"area within {largest_change(cells):.2f} % by the cells, "
                     f"{area_change(result):.2f} % by the contour; {check(result)} |")
 
     def droplet(result):

@@ -309,13 +309,19 @@ mod tests {
         )
     }
 
+    /// Radius R of the circular cap of angle θ and the sessile case's area
+    /// (0.06² m²): A = R²(θ − sinθ cosθ).
+    fn sessile_cap_radius(theta: Real) -> Real {
+        (0.0036 / (theta - theta.sin() * theta.cos())).sqrt()
+    }
+
     /// What the measurement reads on exact caps of the sessile case's area at
     /// the sweep's spacings, the cap's centre moved over the lattice by 0, ¼
     /// and ½ spacing: (the largest |wetted length error| in %, the largest
     /// |angle error| in degrees) for each angle.
     fn lattice_scatter(spacing: Real, degrees: Real) -> (Real, Real) {
         let theta = degrees.to_radians();
-        let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
+        let radius = sessile_cap_radius(theta);
         let chord = 2.0 * radius * theta.sin();
         let (mut length, mut angle) = (0.0_f64, 0.0_f64);
         for offset in [0.0, 0.25, 0.5] {
@@ -370,7 +376,7 @@ mod tests {
         let spacing = 0.002;
         for degrees in [30.0_f64, 60.0, 90.0, 120.0, 150.0] {
             let theta = degrees.to_radians();
-            let radius = (0.0036 / (theta - theta.sin() * theta.cos())).sqrt();
+            let radius = sessile_cap_radius(theta);
             let contour = lattice_cap(theta, radius, spacing, 0.2);
             let (left, right) = floor_contact(
                 &contour,
