@@ -714,7 +714,8 @@ impl Simulation {
             &mut w.all_velocity,
         );
         // Each fluid keeps its volume: a uniform divergence source per fluid
-        // that returns its mean number density to the initial one (volume.rs).
+        // that returns its volume, Σ δr²/C_i over its points, to the initial
+        // one (volume.rs).
         let volume_source = (self.numerics.volume_correction > 0.0)
             .then(|| {
                 crate::volume::NumberDensity::measure(

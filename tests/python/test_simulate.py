@@ -68,10 +68,10 @@ def test_hysteresis_pins_the_droplet_under_a_small_tilt_and_lets_it_slide_under_
         assert not unit.errors(), unit.errors()
         unit.free(unload=False)
     # Measured after 3 s: at 0.002 m/s² moved 1.3 mm, 0.3 mm of it in the last
-    # second, at −0.03 mm/s, angles 96.2 / 100.3° (without hysteresis, 88° on
+    # second, at −0.03 mm/s, angles 96.3 / 100.2° (without hysteresis, 88° on
     # both sides: 6.5 mm, 3.4 mm, 3.9 mm/s and accelerating); at 0.05 m/s²
     # after 2.5 s (its front still 4 cm from the side wall) 104 mm at 70 mm/s,
-    # angles 56.5 / 116.9°.
+    # angles 56.4 / 117.0°.
     small = runs[0.002]
     (shift, speed, left, right) = small[-1]
     assert 0.0 < shift < 0.003 and shift - small[-3][0] < 0.001 and abs(speed) < 3e-4, small
@@ -100,12 +100,12 @@ def test_the_2mm_drop_spreads_by_its_configuration_to_the_young_laplace_drop():
         area = result["fluid2.area"][0]
     widths = {k: v["fluid2.width"] for k, v in final.items()}
     heights = {k: v["fluid2.height"] for k, v in final.items()}
-    # Measured: widths 11.0 / 6.2 / 4.5 mm, heights 0.79 / 1.43 / 1.82 mm.
+    # Measured: widths 11.1 / 6.2 / 4.5 mm, heights 0.78 / 1.42 / 1.82 mm.
     assert widths["none"] > widths["st+dca"] > widths["st"], widths
     assert heights["none"] < heights["st+dca"] < heights["st"], heights
     assert widths["none"] > 0.01 and heights["none"] < 0.001, final["none"]
     # Against the Young–Laplace drops of the seeded area (measured: heights
-    # −1.3 % at 90°, −2.5 % at 60°; wetted length as measured +4.7 %).
+    # −1.3 % at 90°, −2.7 % at 60°; wetted length as measured +4.5 %).
     neutral = sessile_drop(area, 90.0, 0.0728, 998.8, 9.81)
     assert heights["st"] == pytest.approx(neutral.height, rel=0.05)
     wetting = sessile_drop(area, 60.0, 0.0728, 998.8, 9.81)
