@@ -20,6 +20,7 @@ import matplotlib
 import numpy as np
 from fmpy import simulate_fmu
 
+import potential_drop
 from point_area import cell_area
 from young_laplace import as_measured, cap_radius, sessile_drop
 
@@ -365,13 +366,77 @@ def amplitude_study(small_runs, spacings=(0.0025, 0.00125), amplitudes=(0.1, 0.1
     for amplitude in amplitudes:
         _, _, runs = mode_droplet(spacings, amplitude)
         errors.update({(amplitude, dr): error for dr, _, error in runs})
+    inviscid = inviscid_modes((0.05, *amplitudes))
     rows = []
     for amplitude in (0.05, *amplitudes):
         cells = [f"{errors[(amplitude, dr)]:+.1f} %" if (amplitude, dr) in errors else "–" for dr in spacings]
-        rows.append(f"| {amplitude:g} | {' | '.join(cells)} |")
-    header = (f"| ε | {' | '.join(f'δr = {dr:g}' for dr in spacings)} |\n"
-              f"|---|{'---|' * len(spacings)}")
+        rows.append(f"| {amplitude:g} | {' | '.join(cells)} | {inviscid[amplitude]:+.1f} % |")
+    header = (f"| ε | {' | '.join(f'δr = {dr:g}' for dr in spacings)} | inviscid drop (boundary integral) |\n"
+              f"|---|{'---|' * (len(spacings) + 1)}")
     return header + "\n" + "\n".join(rows)
+
+
+# The inviscid square: (corner exponent p, points, Δt) of the boundary
+# integral runs (p = 40 twice: the number of points); the sharp square from
+# the last two, whose p doubles.
+INVISCID_SQUARES = ((10, 256, 1e-3), (20, 256, 1e-3), (40, 512, 5e-4), (40, 256, 5e-4), (80, 384, 5e-4))
+
+
+def inviscid_square(plans=INVISCID_SQUARES, stop=2.6):
+    """The square's period without the solver (scripts/potential_drop.py: an
+    inviscid drop in a void, potential flow, boundary integral): from rest as
+    the superellipse |x|^p + |y|^p = (a/2)^p of the square's side, read as the
+    unit's runs are (ε₄'s first cycle and its extrema over 2.6 s). Its times
+    are scaled to the square's T₄ (cases.md's, with ρ₁ and the area a²) by
+    their ratio to Lamb's period of the drop's own area in a void. The
+    corners' effect halves as p doubles (p = 10, 20, 40, 80: +1.75, +0.90,
+    +0.49 % on twice the first maximum), so the sharp square's times are
+    2 T(p) − T(p/2) of the last two plans. Returns the table's rows and those times
+    (2 × first maximum, first minimum, period) in s."""
+    rows, runs = [], []
+    for p, n, dt in plans:
+        started = time.perf_counter()
+        curve = potential_drop.superellipse(0.075, p)
+        t, eps, area, _ = potential_drop.oscillate(curve, n, stop, dt, every=max(1, round(0.005 / dt)))
+        wall = time.perf_counter() - started
+        scale = T4 / potential_drop.lamb_period(np.sqrt(area[0] / np.pi))
+        t_max, t_min = lamb_cycle(t, eps)
+        found, period = period_of(t, eps)
+        times = tuple(scale * v for v in (2 * t_max, t_min, period))
+        corner = 1 / np.abs(potential_drop.curvature(potential_drop.equal_arclength(curve, n))).max()
+        rows.append(f"| {p:g} | {1e3 * corner:.1f} | {n} | {dt:g} | {eps[0]:+.4f} | "
+                    + " | ".join(f"{v:.3f} ({100 * (v / T4 - 1):+.1f} %)" for v in times)
+                    + f" | {' / '.join(f'{e[1]:+.3f}' for e in found)} | {np.abs(area / area[0] - 1).max():.0e} | {wall:.0f} |")
+        runs.append((p, times))
+    (p_half, half), (p_last, last) = runs[-2:] if len(runs) > 1 else runs * 2
+    if p_last == 2 * p_half:
+        sharp = tuple(2 * b - a for a, b in zip(half, last))
+        rows.append(f"| ∞ (2 × p {p_last:g} − p {p_half:g}) | 0 | | | −π²/60 = {-np.pi ** 2 / 60:+.4f} | "
+                    + " | ".join(f"{v:.3f} ({100 * (v / T4 - 1):+.1f} %)" for v in sharp) + " | | | |")
+    else:
+        sharp = last
+    return rows, sharp
+
+
+def inviscid_modes(amplitudes=(0.05, 0.1, 0.15), n=128, dt=0.002, stop=2.8):
+    """The period of the pure mode r = R (1 + ε cos 4φ) of the inviscid drop
+    against Lamb's for its area, in %, read as mode_droplet reads the unit's
+    (twice the mean spacing of ε₄'s extrema over 2.8 s)."""
+    errors = {}
+    for amplitude in amplitudes:
+        t, eps, area, _ = potential_drop.oscillate(potential_drop.mode_curve(SQUARE_RADIUS, 4, amplitude), n, stop, dt)
+        _, period = period_of(t, eps)
+        errors[amplitude] = 100 * (period / potential_drop.lamb_period(np.sqrt(area[0] / np.pi)) - 1)
+    return errors
+
+
+def against_inviscid(measured, reference):
+    """Rows of the unit's square runs against the inviscid square's times."""
+    rows = []
+    for dr, box, times in measured:
+        cells = " | ".join(f"{100 * (v / r - 1):+.1f} %" for v, r in zip(times, reference))
+        rows.append(f"| {dr:g} | {box:g} | {cells} |")
+    return rows
 
 
 def lamb_cycle(t, y):
@@ -422,7 +487,7 @@ def square_droplet(spacings, boxes=(0.3,)):
                     f"{wall:.1f} | {rate(result, wall):.2e} | {error(2 * t_max)} | {error(t_min)} | {error(period)} | "
                     f"{' / '.join(f'{a:+.3f}' for a in [mode4[0]] + [e[1] for e in found])} | "
                     f"{2 * w_max:.3f} / {w_min:.3f} | {area_change(result):.2f} % | |")
-        runs.append((dr, box, result, wall, 100 * (period - T4) / T4))
+        runs.append((dr, box, result, wall, 100 * (period - T4) / T4, (2 * t_max, t_min, period)))
     fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for dr, box, result, *_ in runs:
         for ax, name in zip(axes, ["fluid2.mode4", "fluid2.width"]):
@@ -439,7 +504,8 @@ def square_droplet(spacings, boxes=(0.3,)):
     fig.tight_layout()
     fig.savefig(PLOTS / "square_droplet.png", dpi=100)
     plt.close(fig)
-    return rows, [(dr, wall, error) for dr, box, _, wall, error in runs if box == 0.2]
+    return (rows, [(dr, wall, error) for dr, box, _, wall, error, _ in runs if box == 0.2],
+            [(dr, box, times) for dr, box, *_, times in runs])
 
 
 def square_cost_plot(square_runs, mode_runs):
@@ -801,6 +867,11 @@ def main():
         rows, equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
         print("\n".join(rows + [""] + equilibrium))
         return
+    if "--only-inviscid" in sys.argv:
+        # The square's and the modes' inviscid periods alone (no unit runs).
+        print("\n".join(inviscid_square()[0]))
+        print(inviscid_modes())
+        return
     if "--only-square" in sys.argv:
         # A look at the square droplet alone (prints its table; writes its plot).
         print("\n".join(square_droplet(SQUARE_SPACINGS)[0]))
@@ -812,7 +883,9 @@ def main():
                         [0.04, (0.02, "0.02, laplacian stress", {"numerics.viscous_stress": "laplacian"}), 0.02])
     s1 = static_droplet([0.04, 0.02] if QUICK else [0.04, 0.02, 0.01], 1.0)
     s1000 = static_droplet([0.04] if QUICK else [0.04, 0.02], 1000.0)
-    sq, square_runs = square_droplet([0.0025] if QUICK else SQUARE_SPACINGS, () if QUICK else (0.3,))
+    sq, square_runs, square_times = square_droplet([0.0025] if QUICK else SQUARE_SPACINGS, () if QUICK else (0.3,))
+    inviscid_rows, inviscid = inviscid_square(INVISCID_SQUARES[:2] if QUICK else INVISCID_SQUARES)
+    square_vs_inviscid = against_inviscid(square_times, inviscid)
     mode_rows, mode_t4, mode_runs = mode_droplet([0.0025] if QUICK else SQUARE_SPACINGS)
     square_cost_plot(square_runs, mode_runs)
     amplitudes = amplitude_study(mode_runs) if not QUICK else ""
@@ -900,6 +973,35 @@ box.
 
 ![period error against wall time](validation/square_droplet_error_vs_time.png)
 
+### The square's own period: the inviscid drop
+
+T₄ is the period of an infinitesimal mode. The square's is not small, and
+what an exact solver would read for it comes from a computation with
+nothing of this solver in it: `scripts/potential_drop.py`, the inviscid
+drop in a void (ethanol's ρ and σ; ν₂ = 1.4·10⁻⁶ m²/s damps it by about
+0.02 s⁻¹, and ρ₁ adds 0.06 % to the period, which the scaling to T₄
+carries), in potential flow, by a boundary integral method on N points
+equally spaced in arclength (tests/python/test_potential_drop.py: it reads
+Lamb's period for ε = 0.01 within 0.1 % and keeps the area to 10⁻⁹). It
+starts from rest as the superellipse |x|^p + |y|^p = (a/2)^p of the
+square's side a, whose corners (radius of curvature in the table) sharpen
+as p grows; the times are read as the unit's are and scaled to T₄ by their
+ratio to Lamb's period of the drop's own area.
+
+| p | corner radius [mm] | N | Δt [s] | ε₄ at the start | 2 × first maximum | first minimum | period over the run | ε₄ at the extrema | area change | wall [s] |
+|---|---|---|---|---|---|---|---|---|---|---|
+{chr(10).join(inviscid_rows)}
+
+So the square, read from ε₄, oscillates {100 * (inviscid[0] / T4 - 1):.1f} / {100 * (inviscid[1] / T4 - 1):.1f} /
+{100 * (inviscid[2] / T4 - 1):.1f} % slower than T₄ (twice the first maximum / the first minimum / over the
+run; the last row): cases.md's 2 % of T₄ is not the square's period. The
+unit's runs above against the last row (its corners are a spacing round,
+about p = 40 at δr 0.00125):
+
+| δr | box [m] | 2 × first maximum | first minimum | period over the run |
+|---|---|---|---|---|
+{chr(10).join(square_vs_inviscid)}
+
 ### The same droplet with a small mode 4 (the linear oscillation)
 
 The square's corners and its large amplitude (its boundary lies 11 % inside
@@ -918,10 +1020,11 @@ period).
 |---|---|---|---|---|---|---|---|---|---|
 {chr(10).join(mode_rows)}
 
-The same at larger amplitudes, the period (from ε₄) against each one's T₄:
-a larger mode oscillates more slowly, by about 1.3–2.2 ε² (the difference
-from ε = 0.05 at either spacing). At the square's ε₄ = 0.157 that is 3–5 %
-of its period, which a solver of Lamb's linear oscillation does not remove.
+The same at larger amplitudes, the period (from ε₄) against each one's T₄,
+beside the inviscid drop's (`scripts/potential_drop.py`, N = 128, read the
+same way): a larger mode oscillates more slowly, the inviscid drop by about
+3.5–3.7 ε². The unit's amplitude dependence is weaker: its error against the
+inviscid drop falls as ε grows.
 
 {amplitudes}
 

@@ -1,0 +1,60 @@
+"""The square droplet's reference (scripts/potential_drop.py): the boundary
+integral solution of an inviscid drop's oscillation."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+import potential_drop as pd  # noqa: E402
+
+RADIUS = 0.075 / np.sqrt(np.pi)
+
+
+def test_the_boundary_integral_gives_the_velocity_of_harmonic_potentials():
+    """On an ellipse, from the boundary values of Re zⁿ alone, the velocity
+    n z̄ⁿ⁻¹ (u + iv of the potential Re zⁿ) at every boundary point."""
+    z = pd.equal_arclength(lambda t: 0.05 * np.cos(t) + 0.03j * np.sin(t), 64)
+    for n in (1, 2, 5):
+        velocity, _ = pd.boundary_velocity(z, (z ** n).real)
+        exact = n * np.conj(z) ** (n - 1)
+        assert np.abs(velocity - exact).max() < 1e-5 * np.abs(exact).max(), n
+
+
+def test_the_mode_4_amplitude_reads_as_the_units_and_a_square_as_its_moment():
+    """ε(1 + ε²) for r = R(1 + ε cos 4φ) (the unit's contour reads the same,
+    observables' contour.mode4_amplitude); the superellipse tends to the
+    square's −π²/60 as its corners sharpen."""
+    for epsilon in (0.05, -0.1):
+        z = pd.equal_arclength(pd.mode_curve(RADIUS, 4, epsilon), 128)
+        assert pd.mode4_amplitude(z) == pytest.approx(epsilon * (1 + epsilon ** 2), rel=2e-3)
+    square = -np.pi ** 2 / 60
+    gaps = [abs(pd.mode4_amplitude(pd.equal_arclength(pd.superellipse(0.075, p), 256)) - square)
+            for p in (10, 20, 40)]
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.003, gaps
+
+
+def test_a_small_mode_oscillates_at_lambs_period_and_keeps_its_area():
+    """ε = 0.01 (period ε²-close to the linear one): half a period from its
+    largest to its smallest ε₄ at T₄/2 within 0.1 %; the area to 1e-9."""
+    t, eps, area, _ = pd.oscillate(pd.mode_curve(RADIUS, 4, 0.01), 64, 0.8, 0.005)
+    i = int(np.argmin(eps))
+    c = np.polyfit(t[i - 2:i + 3] - t[i], eps[i - 2:i + 3], 2)
+    half = t[i] - c[1] / (2 * c[0])
+    period = pd.lamb_period(np.sqrt(area[0] / np.pi))
+    assert 2 * half == pytest.approx(period, rel=1e-3)
+    assert np.abs(area / area[0] - 1).max() < 1e-9
+    assert eps.min() == pytest.approx(-0.01, rel=0.01)
+
+
+def test_a_large_mode_is_slower():
+    """ε = 0.1: the inviscid mode's period lies several per cent above
+    Lamb's (measured +3.7 % for twice the first half period), where ε = 0.01
+    is within 0.1 %."""
+    t, eps, area, _ = pd.oscillate(pd.mode_curve(RADIUS, 4, 0.1), 64, 0.8, 0.005)
+    i = int(np.argmin(eps))
+    c = np.polyfit(t[i - 2:i + 3] - t[i], eps[i - 2:i + 3], 2)
+    half = t[i] - c[1] / (2 * c[0])
+    ratio = 2 * half / pd.lamb_period(np.sqrt(area[0] / np.pi))
+    assert 1.02 < ratio < 1.06, ratio
