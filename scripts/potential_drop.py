@@ -27,7 +27,8 @@ arclength; Bernoulli's equation with the pressure σκ inside the interface
 Time: classical Runge–Kutta; a high-order Fourier filter on z and φ each
 step (exp(−36 (|k|/k_max)^36)) against aliasing. The square's corners are
 rounded as a superellipse |x|^p + |y|^p = (a/2)^p (analytic, so spectral
-convergence holds); the period converges as p grows (test and validate).
+convergence holds); the period converges as p grows (validate's table:
+the corners' effect halves as p doubles).
 """
 import numpy as np
 

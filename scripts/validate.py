@@ -1044,9 +1044,10 @@ push (nothing holds it in place on a flat wall), so it may end away from the
 box's middle. The column "last {SESSILE_WINDOW:g} s" gives the range of
 both angles and of the wetted length over the run's last seconds: at rest
 0.1–0.7° from 30° to 90°, 1.3–2.1° at 120° and 150° (their wetted
-length still moving by 1.3–2.2 mm); at 180° the droplet bounces on the floor at both
-spacings (it lifts clear and is drawn back, docs/method.md), and the
-end-time reading is one phase of that. How finely the measurement itself reads: on exact caps of
+length still moving by 1.3–2.2 mm); at 180° the droplet does not settle at
+either spacing (it bounces on the floor: it lifts clear and is drawn back,
+or keeps a patch wetted for seconds; docs/method.md), and the end-time
+reading is one phase of that. How finely the measurement itself reads: on exact caps of
 points at these spacings, moved over the lattice by 0, ¼ and ½ spacing, the
 wetted length comes out within 8.5 % at 150° (its chord 8.6 spacings), 4.9 %
 at 120° and 3.1 % from 30 to 90° at δr 0.004, within 1.7 % at every angle at
