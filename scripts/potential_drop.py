@@ -166,8 +166,14 @@ def mode4_amplitude(z):
 
 
 def lamb_period(radius, n_mode=4, sigma=SIGMA, rho=RHO):
-    """The linear period of mode n of an inviscid 2D drop in a void."""
+    """The linear period of mode n of an inviscid 2D drop in a void (ρ the
+    sum of both fluids' for a drop in another fluid)."""
     return 2 * np.pi / np.sqrt(n_mode * (n_mode ** 2 - 1) * sigma / (rho * radius ** 3))
+
+
+def lamb_period_of_area(area, n_mode=4, sigma=SIGMA, rho=RHO):
+    """`lamb_period` of the drop of that area's radius."""
+    return lamb_period(np.sqrt(area / np.pi), n_mode, sigma, rho)
 
 
 def oscillate(curve, n, stop, dt, sigma=SIGMA, rho=RHO, every=1):

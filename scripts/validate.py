@@ -330,7 +330,7 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8):
         f"circle = {{ center = [0.1, 0.1], radius = {SQUARE_RADIUS:.7f}, mode = [4.0, {amplitude}] }}")])
     # Lamb's period for the equal-area radius R (1 + ε²/2)^½.
     radius = SQUARE_RADIUS * np.sqrt(1 + amplitude ** 2 / 2)
-    t4 = 2 * np.pi / np.sqrt(60 * 0.02361 / (798.88 * radius ** 3))
+    t4 = potential_drop.lamb_period(radius, rho=798.88)
     rows, runs = [], []
     try:
         for dr in spacings:
@@ -399,22 +399,21 @@ def inviscid_square(plans=INVISCID_SQUARES, stop=2.6):
         curve = potential_drop.superellipse(0.075, p)
         t, eps, area, _ = potential_drop.oscillate(curve, n, stop, dt, every=max(1, round(0.005 / dt)))
         wall = time.perf_counter() - started
-        scale = T4 / potential_drop.lamb_period(np.sqrt(area[0] / np.pi))
+        scale = T4 / potential_drop.lamb_period_of_area(area[0])
         t_max, t_min = lamb_cycle(t, eps)
         found, period = period_of(t, eps)
         times = tuple(scale * v for v in (2 * t_max, t_min, period))
         corner = 1 / np.abs(potential_drop.curvature(potential_drop.equal_arclength(curve, n))).max()
         rows.append(f"| {p:g} | {1e3 * corner:.1f} | {n} | {dt:g} | {eps[0]:+.4f} | "
                     + " | ".join(f"{v:.3f} ({100 * (v / T4 - 1):+.1f} %)" for v in times)
-                    + f" | {' / '.join(f'{e[1]:+.3f}' for e in found)} | {np.abs(area / area[0] - 1).max():.0e} | {wall:.0f} |")
+                    + f" | {' / '.join(f'{e[1]:+.3f}' for e in found)} | {largest_change(area) / 100:.0e} | {wall:.0f} |")
         runs.append((p, times))
-    (p_half, half), (p_last, last) = runs[-2:] if len(runs) > 1 else runs * 2
-    if p_last == 2 * p_half:
+    sharp = runs[-1][1]
+    if len(runs) > 1 and runs[-1][0] == 2 * runs[-2][0]:
+        (p_half, half), (p_last, last) = runs[-2:]
         sharp = tuple(2 * b - a for a, b in zip(half, last))
         rows.append(f"| ∞ (2 × p {p_last:g} − p {p_half:g}) | 0 | | | −π²/60 = {-np.pi ** 2 / 60:+.4f} | "
                     + " | ".join(f"{v:.3f} ({100 * (v / T4 - 1):+.1f} %)" for v in sharp) + " | | | |")
-    else:
-        sharp = last
     return rows, sharp
 
 
@@ -426,7 +425,7 @@ def inviscid_modes(amplitudes=(0.05, 0.1, 0.15), n=128, dt=0.002, stop=2.8):
     for amplitude in amplitudes:
         t, eps, area, _ = potential_drop.oscillate(potential_drop.mode_curve(SQUARE_RADIUS, 4, amplitude), n, stop, dt)
         _, period = period_of(t, eps)
-        errors[amplitude] = 100 * (period / potential_drop.lamb_period(np.sqrt(area[0] / np.pi)) - 1)
+        errors[amplitude] = 100 * (period / potential_drop.lamb_period_of_area(area[0]) - 1)
     return errors
 
 
@@ -748,7 +747,6 @@ def hard_cases():
     rows = []
 
     def row(name, scene, stop, interval, values, check):
-        # The points every 1/HARD_FRAMES of the run, for the area of their cells.
         vtk = tempfile.mkdtemp(prefix="mpldd-hard-")
         result, wall, why = run_to_end(scene, stop, interval, dict(values, **{
             "output.vtk_dir": vtk, "output.vtk_interval": stop / HARD_FRAMES}))

@@ -12,6 +12,17 @@ import potential_drop as pd  # noqa: E402
 RADIUS = 0.075 / np.sqrt(np.pi)
 
 
+def period_over_lamb(amplitude):
+    """Twice the time from the mode's largest ε₄ (at rest, t = 0) to its
+    smallest (a parabola through the five samples around it), over Lamb's
+    period of the drop's area; and the run's areas and ε₄."""
+    t, eps, area, _ = pd.oscillate(pd.mode_curve(RADIUS, 4, amplitude), 64, 0.8, 0.005)
+    i = int(np.argmin(eps))
+    c = np.polyfit(t[i - 2:i + 3] - t[i], eps[i - 2:i + 3], 2)
+    half = t[i] - c[1] / (2 * c[0])
+    return 2 * half / pd.lamb_period_of_area(area[0]), area, eps
+
+
 def test_the_boundary_integral_gives_the_velocity_of_harmonic_potentials():
     """On an ellipse, from the boundary values of Re zⁿ alone, the velocity
     n z̄ⁿ⁻¹ (u + iv of the potential Re zⁿ) at every boundary point."""
@@ -38,12 +49,8 @@ def test_the_mode_4_amplitude_reads_as_the_units_and_a_square_as_its_moment():
 def test_a_small_mode_oscillates_at_lambs_period_and_keeps_its_area():
     """ε = 0.01 (period ε²-close to the linear one): half a period from its
     largest to its smallest ε₄ at T₄/2 within 0.1 %; the area to 1e-9."""
-    t, eps, area, _ = pd.oscillate(pd.mode_curve(RADIUS, 4, 0.01), 64, 0.8, 0.005)
-    i = int(np.argmin(eps))
-    c = np.polyfit(t[i - 2:i + 3] - t[i], eps[i - 2:i + 3], 2)
-    half = t[i] - c[1] / (2 * c[0])
-    period = pd.lamb_period(np.sqrt(area[0] / np.pi))
-    assert 2 * half == pytest.approx(period, rel=1e-3)
+    ratio, area, eps = period_over_lamb(0.01)
+    assert ratio == pytest.approx(1.0, rel=1e-3)
     assert np.abs(area / area[0] - 1).max() < 1e-9
     assert eps.min() == pytest.approx(-0.01, rel=0.01)
 
@@ -52,9 +59,5 @@ def test_a_large_mode_is_slower():
     """ε = 0.1: the inviscid mode's period lies several per cent above
     Lamb's (measured +3.7 % for twice the first half period), where ε = 0.01
     is within 0.1 %."""
-    t, eps, area, _ = pd.oscillate(pd.mode_curve(RADIUS, 4, 0.1), 64, 0.8, 0.005)
-    i = int(np.argmin(eps))
-    c = np.polyfit(t[i - 2:i + 3] - t[i], eps[i - 2:i + 3], 2)
-    half = t[i] - c[1] / (2 * c[0])
-    ratio = 2 * half / pd.lamb_period(np.sqrt(area[0] / np.pi))
+    ratio, _, _ = period_over_lamb(0.1)
     assert 1.02 < ratio < 1.06, ratio
