@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
+//!     (output.vtk_dir / output.vtk_interval: ParaView files as the FMU writes them)
 //! mpldd profile <scene.toml> [--steps N] [--set name=value]...
 //! mpldd pack <scene.toml> [-o scene.fmu] [--library libmpldd.so]
 //! ```
@@ -210,6 +211,24 @@ fn run(args: RunArgs) -> Result<(), String> {
         &mut out,
         &sim.install(|s| Observables::measure_with(s, with_jump)),
     )?;
+    // ParaView files as the FMU writes them (output.vtk_dir, every
+    // output.vtk_interval of simulated time; 0: at each output step).
+    let mut vtk = if scene.output.vtk_dir.is_empty() {
+        None
+    } else {
+        let dir = &scene.output.vtk_dir;
+        let mut series = mpldd::vtk::VtkSeries::new(
+            std::path::Path::new(dir),
+            &scene.name,
+            scene.output.vtk_interval,
+        )
+        .map_err(|e| format!("output.vtk_dir = '{dir}' cannot be used: {e}"))?;
+        series
+            .write(&sim)
+            .map_err(|e| format!("output.vtk_dir = '{dir}': {e}"))?;
+        Some(series)
+    };
+    let mut vtk_error = None;
     let started = Instant::now();
     let mut last_report = Instant::now();
     let step = scene.experiment.output_step;
@@ -224,9 +243,24 @@ fn run(args: RunArgs) -> Result<(), String> {
                 eprint!("\rt = {:.4} / {stop} s  steps {}  Δt {:.2e} s  PPE it {}  {:.2e} point-steps/s   ", s.time, s.steps, s.last_step.dt, s.last_step.ppe_iterations, rate);
                 last_report = Instant::now();
             }
-            true
+            if let Some(series) = vtk.as_mut() {
+                if series.interval > 0.0 && series.due(s.time) && vtk_error.is_none() {
+                    vtk_error = series.write(s).err();
+                }
+            }
+            vtk_error.is_none()
         })
         .map_err(|e| format!("\nstopped: {e}"))?;
+        if let Some(series) = vtk.as_mut() {
+            if let Some(e) = vtk_error.take() {
+                return Err(format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir));
+            }
+            if series.interval == 0.0 || series.due(sim.time) {
+                series
+                    .write(&sim)
+                    .map_err(|e| format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir))?;
+            }
+        }
         write_row(
             &mut out,
             &sim.install(|s| Observables::measure_with(s, with_jump)),
@@ -235,6 +269,14 @@ fn run(args: RunArgs) -> Result<(), String> {
             break;
         }
         k += 1;
+    }
+    // The end of the run, if it fell between two files.
+    if let Some(series) = vtk.as_mut() {
+        if series.files.last().is_some_and(|&(t, _)| t < sim.time) {
+            series
+                .write(&sim)
+                .map_err(|e| format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir))?;
+        }
     }
     out.flush().map_err(|e| e.to_string())?;
     if !args.quiet {
