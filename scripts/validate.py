@@ -547,6 +547,10 @@ SESSILE_STOP = {30.0: 40.0}
 SESSILE_WINDOW = 5.0
 
 
+# The light fluid's viscosity of the sweep at 180°, Pa·s (the case's 1e-5 elsewhere).
+NON_WETTING_MU1 = 0.01
+
+
 def sessile_sweep(spacings, default_stop=20.0):
     """cases.md, case 3: the square (0.06² m², 0.06/δr points a side) relaxes
     to the cap of each angle; μ₂ raised to 0.2 Pa·s with implicit viscosity so
@@ -557,11 +561,16 @@ def sessile_sweep(spacings, default_stop=20.0):
     for dr in spacings:
         for angle in SESSILE_ANGLES:
             stop = SESSILE_STOP.get(angle, default_stop)
-            # At 180° the droplet rocks on its shrinking base for longer.
+            # At 180° the droplet rocks on its shrinking base for longer, and
+            # nothing holds it to the floor once it has left it: the light
+            # fluid's stirring (its spurious currents) would carry it off or
+            # back, so μ₁ is raised there too (docs/method.md).
             viscosity = 0.5 if angle == 180.0 else 0.2
             values = {"numerics.particle_spacing": dr, "fluid2.viscosity": viscosity,
                       "numerics.viscosity": "implicit",
                       "contact_angle.advancing": angle, "contact_angle.receding": angle}
+            if angle == 180.0:
+                values["fluid1.viscosity"] = NON_WETTING_MU1
             vtk = tempfile.mkdtemp(prefix="mpldd-sessile-")
             result, wall, why = run_to_end("sessile_droplet", stop, 0.5, dict(values, **{
                 "output.vtk_dir": vtk, "output.vtk_interval": stop}))
@@ -583,7 +592,8 @@ def sessile_sweep(spacings, default_stop=20.0):
                         f"{rate(result, wall):.2e} | {h_error:+.2f} % | {l_text} | "
                         f"{last['fluid2.contact_angle_left']:.1f}° / {last['fluid2.contact_angle_right']:.1f}° | "
                         f"{angles.min():.1f}–{angles.max():.1f}° / {wetted.min():.1f}–{wetted.max():.1f} mm | "
-                        f"{last['kinetic_energy']:.1e} | {'μ₂ = 0.5 Pa·s' if viscosity != 0.2 else ''} |")
+                        f"{last['kinetic_energy']:.1e} | "
+                        f"{f'μ₂ = {viscosity:g}, μ₁ = {NON_WETTING_MU1:g} Pa·s' if angle == 180.0 else ''} |")
             if dr == spacings[-1]:
                 shapes[angle] = (*last_points(vtk), last["fluid2.centroid_x"])
             shutil.rmtree(vtk, ignore_errors=True)
@@ -865,6 +875,10 @@ def main():
         rows, equilibrium = spreading([0.0003, 0.0002] if QUICK else [0.0003, 0.0002, 0.00014])
         print("\n".join(rows + [""] + equilibrium))
         return
+    if "--only-hard" in sys.argv:
+        # The hard cases' table alone (cases.md, "Stability under hard cases").
+        print("\n".join(hard_cases()))
+        return
     if "--only-inviscid" in sys.argv:
         # The square's and the modes' inviscid periods alone (no unit runs).
         print("\n".join(inviscid_square()[0]))
@@ -1032,20 +1046,21 @@ The ethanol square (0.06 × 0.06 m, 0.0036 m²) on the floor relaxes to the cap
 of each angle (θ_mda = θ_mdr = θ_s). μ₂ is raised from the case's 0.01 to
 0.2 Pa·s (0.5 at 180°; implicit viscosity) so that the droplet comes to rest within the
 run: the equilibrium does not depend on μ₂, and with the case's value
-the frictionless contact line oscillates for minutes (docs/method.md). Errors
+the frictionless contact line oscillates for minutes (docs/method.md). At
+180° μ₁ is raised as well, from 10⁻⁵ to {NON_WETTING_MU1:g} Pa·s: a droplet
+that does not wet has nothing holding it to the floor, and with the case's
+μ₁ the light fluid's stirring (its spurious currents, 800 times lighter than
+the droplet) carries it off the floor or back onto it (docs/method.md). Errors
 against the cap of the square's area at the run's end (20 s, 40 s at 30°,
 the slowest); the angles are measured from
 the interface contour (a circle over each half, centred above the centroid),
 not taken from the model. At 180° the cap has no wetted length: the column
-gives the measured one; a non-wetting droplet also rolls at the slightest
-push (nothing holds it in place on a flat wall), so it may end away from the
-box's middle. The column "last {SESSILE_WINDOW:g} s" gives the range of
-both angles and of the wetted length over the run's last seconds: at rest
-0.1–0.7° from 30° to 90°, 1.3–2.1° at 120° and 150° (their wetted
-length still moving by 1.3–2.2 mm); at 180° the droplet does not settle at
-either spacing (it bounces on the floor: it lifts clear and is drawn back,
-or keeps a patch wetted for seconds; docs/method.md), and the end-time
-reading is one phase of that. How finely the measurement itself reads: on exact caps of
+gives the measured one, and the height is the droplet's extent (its top over
+the lowest point of the fitted circles where both pass above the floor); a
+non-wetting droplet also rolls at the slightest push (nothing holds it in
+place on a flat wall), so it may end away from the box's middle. The column
+"last {SESSILE_WINDOW:g} s" gives the range of both angles and of the
+wetted length over the run's last seconds. How finely the measurement itself reads: on exact caps of
 points at these spacings, moved over the lattice by 0, ¼ and ½ spacing, the
 wetted length comes out within 8.5 % at 150° (its chord 8.6 spacings), 4.9 %
 at 120° and 3.1 % from 30 to 90° at δr 0.004, within 1.7 % at every angle at

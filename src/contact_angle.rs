@@ -22,7 +22,7 @@ use crate::settings::{ContactAngle, ContactAngleModel};
 use crate::surface_tension::Mirror;
 use crate::walls::{boundary_of, BoundaryPoint, NO_PARENT};
 use rayon::prelude::*;
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Radius factor r(θ) = (sin³θ / (2 − 3cosθ + cos³θ))^(1/3) of a spherical cap
 /// of contact angle θ (Eq. 11, with the printed denominator's typo corrected to
@@ -65,18 +65,38 @@ pub fn dynamic_angle(model: &ContactAngle, advance_speed: Real) -> Real {
 /// How far towards its geometric limit the curvature fit's continuation may
 /// turn from the current angle θ_curr. The interface mirrored through the
 /// line along the normal of θ_m leaves the contact point turned by
-/// 2(θ_m − θ_curr) from its straight continuation: beyond the wall only while
-/// θ_m lies between θ_curr/2 and (θ_curr + π)/2. At the limit the image runs along
-/// the wall; further (θ_d = 180° against a line at 90°: a cusp back along
-/// the interface) the fit reads no bend at all. θ_m is θ_d kept within this
-/// fraction of the limits.
+/// 2(θ_m − θ_curr) from its straight continuation: beyond the wall while
+/// θ_m lies between θ_curr/2 and (θ_curr + π)/2 (the fold limits). At a fold
+/// limit the image runs along the wall.
 pub const MIRROR_REACH: Real = 0.9;
 
-/// The angle of the curvature fit's continuation, θ_d kept within
-/// [`MIRROR_REACH`] of the limits set by θ_curr, rad.
+/// The turn of the continuation towards 180° that is always allowed, rad:
+/// 2 × 22.5°, the fold limit's own reach at θ_curr = 130°, so that nothing
+/// changes below that (a right angle's turn, tried first, let the 150°
+/// droplet overshoot its cap and still rock at 20 s). Where θ_curr is within
+/// 22.5° of 180° the continuation reaches 180° itself, past the fold limit:
+/// its image then lies on the fluid's side and is kept there
+/// ([`fold_limits`]); at 180° the interface and its image are symmetric
+/// about the wall's normal through the contact point, and the fit's circle
+/// touches the wall there, as a non-wetting droplet's does. Held at the fold
+/// limit alone, the reach θ_curr + 0.45(180° − θ_curr) vanishes towards 180°.
+pub const OPEN_TURN: Real = PI / 4.0;
+
+/// The continuation angles θ_curr/2 and (θ_curr + π)/2 between which its image
+/// of the straight interface lies beyond the wall, rad.
+pub fn fold_limits(current: Real) -> (Real, Real) {
+    (0.5 * current, 0.5 * (current + PI))
+}
+
+/// The angle of the curvature fit's continuation, rad: θ_d kept within
+/// [`MIRROR_REACH`] of the fold limits set by θ_curr; towards 180° also
+/// within a turn of [`OPEN_TURN`] where that reaches further (above θ_curr =
+/// 130°, past the fold limit above 135°), and within π. (Towards 0° the fold
+/// limit alone: no angle of the sweep needs more.)
 pub fn mirror_angle(dynamic: Real, current: Real) -> Real {
-    let lower = current - MIRROR_REACH * 0.5 * current;
-    let upper = current + MIRROR_REACH * 0.5 * (std::f64::consts::PI - current);
+    let (low, high) = fold_limits(current);
+    let lower = current - MIRROR_REACH * (current - low);
+    let upper = (current + (MIRROR_REACH * (high - current)).max(0.5 * OPEN_TURN)).min(PI);
     dynamic.clamp(lower, upper)
 }
 
@@ -115,6 +135,12 @@ impl TriplePoint {
             point: self.contact,
             normal: -angle.cos() * self.advance + angle.sin() * self.wall_normal,
             wall_normal: self.wall_normal,
+            fold: {
+                // Beyond a fold limit (a turn past it) the image stays on
+                // the fluid's side: folded back it would undo the turn.
+                let (low, high) = fold_limits(self.current);
+                (low - 1e-9..=high + 1e-9).contains(&angle)
+            },
         }
     }
 }
@@ -441,13 +467,41 @@ mod tests {
 
     #[test]
     fn the_mirror_angle_stays_within_reach_of_the_current_one() {
-        use std::f64::consts::PI;
+        let deg = Real::to_radians;
         // Within reach: θ_d itself.
         assert_eq!(mirror_angle(1.2, 1.0), 1.2);
-        // 180° against a line at 90°: 0.9 of the way to 135°.
-        assert!((mirror_angle(PI, FRAC_PI_2) - (FRAC_PI_2 + 0.9 * PI / 4.0)).abs() < 1e-12);
-        // 30° against 90°: 0.9 of the way to 45°.
-        assert!((mirror_angle(PI / 6.0, FRAC_PI_2) - (FRAC_PI_2 - 0.9 * PI / 4.0)).abs() < 1e-12);
+        // 180° against a line at 90°: 0.9 of the way to the fold limit 135°
+        // (at the limit a turn of 180°, a cusp back along the interface).
+        assert!((mirror_angle(PI, FRAC_PI_2) - deg(130.5)).abs() < 1e-12);
+        // Against 140°: the open turn, 22.5°, past the fold limit 160°.
+        assert!((mirror_angle(PI, deg(140.0)) - deg(162.5)).abs() < 1e-12);
+        // Against 166° (a non-wetting droplet's last stretch of base): 180°
+        // itself, where the fold limit alone held it at 172.3°.
+        assert_eq!(mirror_angle(PI, deg(166.0)), PI);
+        // 30° against 90°: 0.9 of the way to the fold limit 45°.
+        assert!((mirror_angle(deg(30.0), FRAC_PI_2) - (FRAC_PI_2 - 0.9 * PI / 4.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn past_the_fold_limit_the_image_is_kept_on_the_fluids_side() {
+        let deg = Real::to_radians;
+        let at = |current: Real, wall_angle: Real| TriplePoint {
+            current,
+            wall_angle,
+            ..triple(0.0, 1.0, 0.0)
+        };
+        assert!(at(FRAC_PI_2, FRAC_PI_2).mirror().fold);
+        assert!(at(FRAC_PI_2, deg(135.0)).mirror().fold);
+        assert!(at(deg(166.0), deg(173.0)).mirror().fold);
+        assert!(!at(deg(166.0), PI).mirror().fold);
+        // At 180° the mirror line is the wall's normal through the contact
+        // point: the interface's image is its reflection across it.
+        let m = at(deg(166.0), PI).mirror();
+        assert!(
+            (m.normal - Vector::new(1.0, 0.0)).norm() < 1e-12,
+            "{:?}",
+            m.normal
+        );
     }
 
     #[test]

@@ -222,6 +222,8 @@ pub(crate) fn fit_circle(
             let height = (image + position - m.point).dot(&m.wall_normal);
             if height < 0.0 {
                 images.push((u32::MAX, image));
+            } else if !m.fold {
+                images.push((u32::MAX, image));
             } else if from_contact.dot(&m.wall_normal) > 0.0 {
                 // An image on the fluid's side (where the interface bends
                 // away from its direction at the contact point; the mirror
@@ -272,6 +274,8 @@ pub struct Mirror {
     pub normal: Vector,
     /// The wall's unit normal into the fluid.
     pub wall_normal: Vector,
+    /// Whether images on the fluid's side are folded back through the wall.
+    pub fold: bool,
 }
 
 /// The interface around one point as a circle (a line where κ = 0).

@@ -180,11 +180,15 @@ fn caps_at_the_contact_angle_stay_at_rest() {
 /// The contact line draws back. A cap seeded at 40° retracts to the 60° cap:
 /// before points next to a wall could shift along its normal, the light fluid
 /// jetted into the gap the receding wedge left at the wall and the energy
-/// budget stopped this run at t = 1.2 s. The square dewets towards 180°: the
-/// curvature fit's continuation is kept within reach of θ_curr
-/// (`contact_angle::mirror_angle`); at θ_d = 180° against the square's 90°
-/// the mirror image was a cusp back along the interface, nothing pulled, and
-/// the angles stayed at 93–106° until the budget stopped the run at 3 s.
+/// budget stopped this run at t = 1.2 s. The square dewets completely at
+/// 180°: the curvature fit's continuation may turn past the fold limit there
+/// (`contact_angle::mirror_angle`). Held at the fold limit, the droplet kept
+/// a base of 15–17 mm at 166° (with μ₁ raised, at rest); before the
+/// continuation was kept within reach of θ_curr at all, the mirror image at
+/// θ_d = 180° against the square's 90° was a cusp back along the interface,
+/// nothing pulled, and the angles stayed at 93–106° until the budget stopped
+/// the run at 3 s. μ₁ is raised so that the light fluid's stirring does not
+/// carry off (or back) a droplet that nothing holds to the floor.
 #[test]
 fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
     let mut simulation = sessile(Some(40.0), Some(60.0), 0.2);
@@ -203,18 +207,34 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
         assert!((angle - 60.0).abs() < 4.0, "{:?}", o.contact_angle);
     }
 
-    let mut simulation = sessile(None, Some(180.0), 0.5);
-    simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
+    let mut scene = common::case("sessile_droplet");
+    scene.numerics.particle_spacing = Some(0.004);
+    scene.numerics.viscosity = Some(mpldd::settings::ViscosityScheme::Implicit);
+    scene.fluid1.viscosity = 0.01;
+    scene.fluid2.viscosity = 0.5;
+    let ca = scene.contact_angle.as_mut().unwrap();
+    (ca.advancing, ca.receding) = (180.0, 180.0);
+    let mut simulation = scene.build();
+    let area = simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004;
+    let diameter = 2.0 * (area / std::f64::consts::PI).sqrt();
     let o = run_to(&mut simulation, 8.0);
-    let (_, chord_150) = cap_shape(150.0, o.area);
     println!(
-        "square at 180°, t = 8 s: wetted {:.4} m (150° cap: {chord_150:.4} m), angles {:.2}° / {:.2}°",
-        o.wetted_length, o.contact_angle[0], o.contact_angle[1]
+        "square at 180°, t = 8 s: wetted {:.4} m, angles {:.2}° / {:.2}°, height {:+.2} % of the diameter, \
+         lowest point {:.2} mm over the floor, kinetic energy {:.1e} J/m",
+        o.wetted_length,
+        o.contact_angle[0],
+        o.contact_angle[1],
+        100.0 * (o.height / diameter - 1.0),
+        1e3 * (o.centroid[1] - 0.5 * diameter),
+        o.kinetic_energy
     );
-    assert!(o.wetted_length < 0.7 * chord_150, "{}", o.wetted_length);
+    assert!(o.wetted_length < 0.004, "{}", o.wetted_length);
     for angle in o.contact_angle {
-        assert!(angle > 160.0, "{:?}", o.contact_angle);
+        assert!(angle > 177.0, "{:?}", o.contact_angle);
     }
+    assert!((o.height / diameter - 1.0).abs() < 0.03, "{}", o.height);
+    // Still on (or a spacing or two over) the floor.
+    assert!(o.centroid[1] - 0.5 * diameter < 0.008, "{:?}", o.centroid);
 }
 
 /// The angle sweep of cases.md case 3 at δr 0.004: the square (225 points,

@@ -47,7 +47,9 @@ pub struct Observables {
     /// Extent of fluid 2 along x, m (point extent plus one spacing).
     pub width: Real,
     /// Extent of fluid 2 along y, m: for a droplet on the floor the contour's
-    /// highest point above it, otherwise the point extent plus one spacing.
+    /// highest point above it (above the fitted circles' lowest point where it
+    /// shows 180°, [`wetting::FloorContact::height`]), otherwise the point
+    /// extent plus one spacing.
     pub height: Real,
     /// The amplitude ε of the shape mode cos 4φ of fluid 2's contour about
     /// its centroid ([`contour::Contour::mode4_amplitude`]): the square

@@ -34,7 +34,10 @@ pub struct FloorContact {
     /// Where the fitted circles meet the floor (left, right), m (NaN likewise;
     /// below the centre of a circle that passes above it).
     pub feet: (Real, Real),
-    /// The droplet's extent above the floor: the contour's highest point, m.
+    /// The droplet's extent along the floor's normal, m: the contour's highest
+    /// point over the floor, or over the fitted circles' lowest point where
+    /// both pass above the floor (θ = 180°: the droplet touches it at most at
+    /// a point, and the contour's wetted piece is a film it bridges).
     pub height: Real,
 }
 
@@ -66,7 +69,9 @@ pub fn floor_contact(
     if right <= left {
         return None;
     }
-    let angle = |contact: Real, into_droplet: Real| -> Option<(Real, Real)> {
+    // (angle, foot, the circle's lowest point over the floor where it passes
+    // above it, else 0)
+    let angle = |contact: Real, into_droplet: Real| -> Option<(Real, Real, Real)> {
         let mut points: Vec<Vector> = contour
             .segments
             .iter()
@@ -83,7 +88,11 @@ pub fn floor_contact(
             // The circle passes above the floor, within the band the fit left
             // out: it touches at most at a point, below its centre (θ = 180°).
             let gap = centre[1] - radius - floor;
-            return (centre[1] > floor && gap <= skip).then_some((std::f64::consts::PI, centre[0]));
+            return (centre[1] > floor && gap <= skip).then_some((
+                std::f64::consts::PI,
+                centre[0],
+                gap,
+            ));
         }
         let half_chord = half_chord2.sqrt();
         let feet = [centre[0] - half_chord, centre[0] + half_chord];
@@ -99,21 +108,29 @@ pub fn floor_contact(
             tangent = -tangent;
         }
         let theta = tangent[1].atan2(tangent[0] * into_droplet);
-        theta.is_finite().then_some((theta, x))
+        theta.is_finite().then_some((theta, x, 0.0))
     };
-    let nan = (Real::NAN, Real::NAN);
+    let nan = (Real::NAN, Real::NAN, Real::NAN);
     let (l, r) = (
         angle(left, 1.0).unwrap_or(nan),
         angle(right, -1.0).unwrap_or(nan),
     );
-    // The contour's top over the floor.
+    // The contour's top over the floor, or over the lower of the two circles'
+    // lowest points where both pass above it (NaN gaps, an end without a
+    // circle, count as touching).
+    let lowest = if l.2 > 0.0 && r.2 > 0.0 {
+        l.2.min(r.2)
+    } else {
+        0.0
+    };
     let height = contour
         .segments
         .iter()
         .flat_map(|s| s.iter())
         .map(|x| x[1])
         .fold(Real::NAN, Real::max)
-        - floor;
+        - floor
+        - lowest;
     Some(FloorContact {
         angles: (l.0, r.0),
         feet: (l.1, r.1),
@@ -221,6 +238,11 @@ mod tests {
         let c = floor_contact(&contour(0.001), 0.0, 0.002, 0.5).expect("a contact");
         assert_eq!(c.angles, (std::f64::consts::PI, std::f64::consts::PI));
         assert!(c.wetted_length().abs() < 1e-9, "{}", c.wetted_length());
+        // Its height is its own diameter, not its top over the floor (0.201).
+        assert!((c.height - 0.2).abs() < 1e-5, "{}", c.height);
+        // A cap that wets: its top over the floor.
+        let c = floor_contact(&cap(0.1, 0.05, 400), 0.0, 0.002, 0.5).expect("a contact");
+        assert!((c.height - 0.15).abs() < 1e-6, "{}", c.height);
         // Well above it the circle says nothing about the wetted piece.
         let c = floor_contact(&contour(0.02), 0.0, 0.002, 0.5).expect("a contact");
         assert!(c.angles.0.is_nan() && c.angles.1.is_nan(), "{:?}", c.angles);
