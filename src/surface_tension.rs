@@ -220,9 +220,9 @@ pub(crate) fn fit_circle(
             let from_contact = q + position - m.point;
             let image = q - 2.0 * from_contact.dot(&m.normal) * m.normal;
             let height = (image + position - m.point).dot(&m.wall_normal);
-            if height < 0.0 {
-                images.push((u32::MAX, image));
-            } else if !m.fold {
+            // Beyond the wall, or kept on the fluid's side where the
+            // continuation turns past its fold limit (Mirror::fold).
+            if height < 0.0 || !m.fold {
                 images.push((u32::MAX, image));
             } else if from_contact.dot(&m.wall_normal) > 0.0 {
                 // An image on the fluid's side (where the interface bends
@@ -262,7 +262,8 @@ pub(crate) fn fit_circle(
 
 /// A line through which the interface near a wall is continued in the
 /// curvature fit: the fit's reference points mirrored through it, kept where
-/// their images lie beyond the wall. The wall's own line continues the
+/// their images lie beyond the wall (folded back through the wall where they
+/// do not, unless the continuation turns past its fold limit). The wall's own line continues the
 /// interface at 90° (the symmetric image a free-slip wall is); a line through
 /// the contact point along the normal of a prescribed angle continues it at
 /// that angle.
