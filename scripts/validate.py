@@ -537,13 +537,13 @@ def cap(theta_degrees, area=0.0036):
 
 # The sweep's run length per angle: the 30° square spreads slowly against the
 # raised viscosity (at δr 0.003 still +2.8 % high at 20 s, +0.8 % at 40 s).
-# (At 180° a longer run does not settle: at δr 0.003 it rocks between 164°
-# and 180° through 40 s, rolling away.)
+# (At 180° the droplet is at rest by 20 s with μ₁ raised: 180.0° at δr 0.004,
+# 171–173° at 0.003, docs/method.md.)
 SESSILE_STOP = {30.0: 40.0}
 # The sweep's table also gives the range of the angles and of the wetted
 # length over the last seconds of each run: a droplet at rest shows a range
-# of 0.1–2°, the 180° droplet's bounce on the floor its whole swing (an
-# end-time reading is one phase of it).
+# of 0–2°, one still moving its swing (an end-time reading is one phase of
+# it).
 SESSILE_WINDOW = 5.0
 
 
