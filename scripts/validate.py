@@ -537,8 +537,7 @@ def cap(theta_degrees, area=0.0036):
 
 # The sweep's run length per angle: the 30° square spreads slowly against the
 # raised viscosity (at δr 0.003 still +2.8 % high at 20 s, +0.8 % at 40 s).
-# (At 180° the droplet is at rest by 20 s with μ₁ raised: 180.0° at δr 0.004,
-# 171–173° at 0.003, docs/method.md.)
+# (At 180° the droplet has dewetted completely by 8 s, NON_WETTING_MU2 below.)
 SESSILE_STOP = {30.0: 40.0}
 # The sweep's table also gives the range of the angles and of the wetted
 # length over the last seconds of each run: a droplet at rest shows a range
@@ -547,7 +546,11 @@ SESSILE_STOP = {30.0: 40.0}
 SESSILE_WINDOW = 5.0
 
 
-# The light fluid's viscosity of the sweep at 180°, Pa·s (the case's 1e-5 elsewhere).
+# The viscosities of the sweep at 180°, Pa·s (elsewhere μ₂ 0.2 and the case's
+# μ₁ 1e-5). With μ₂ 0.5 the droplet at δr 0.003 dewets completely and then
+# wets a base of 8–10 mm again (171–173°): the drop's own stirring pushes its
+# line out against a pull that vanishes towards 180° (docs/method.md).
+NON_WETTING_MU2 = 2.0
 NON_WETTING_MU1 = 0.01
 
 
@@ -565,7 +568,7 @@ def sessile_sweep(spacings, default_stop=20.0):
             # nothing holds it to the floor once it has left it: the light
             # fluid's stirring (its spurious currents) would carry it off or
             # back, so μ₁ is raised there too (docs/method.md).
-            viscosity = 0.5 if angle == 180.0 else 0.2
+            viscosity = NON_WETTING_MU2 if angle == 180.0 else 0.2
             values = {"numerics.particle_spacing": dr, "fluid2.viscosity": viscosity,
                       "numerics.viscosity": "implicit",
                       "contact_angle.advancing": angle, "contact_angle.receding": angle}
@@ -1044,7 +1047,7 @@ inviscid drop falls as ε grows.
 
 The ethanol square (0.06 × 0.06 m, 0.0036 m²) on the floor relaxes to the cap
 of each angle (θ_mda = θ_mdr = θ_s). μ₂ is raised from the case's 0.01 to
-0.2 Pa·s (0.5 at 180°; implicit viscosity) so that the droplet comes to rest within the
+0.2 Pa·s ({NON_WETTING_MU2:g} at 180°; implicit viscosity) so that the droplet comes to rest within the
 run: the equilibrium does not depend on μ₂, and with the case's value
 the frictionless contact line oscillates for minutes (docs/method.md). At
 180° μ₁ is raised as well, from 10⁻⁵ to {NON_WETTING_MU1:g} Pa·s: a droplet
