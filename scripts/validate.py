@@ -547,11 +547,14 @@ SESSILE_WINDOW = 5.0
 
 
 # The viscosities of the sweep at 180°, Pa·s (elsewhere μ₂ 0.2 and the case's
-# μ₁ 1e-5). With μ₂ 0.5 the droplet at δr 0.003 dewets completely and then
+# μ₁ 1e-5). Nothing holds a droplet that does not wet to the floor: with the
+# case's μ₁ the light fluid's stirring carries it off the floor or back onto
+# it. With μ₂ 0.5 the droplet at δr 0.003 dewets completely and then
 # wets a base of 8–10 mm again (171–173°): the drop's own stirring pushes its
 # line out against a pull that vanishes towards 180° (docs/method.md).
 NON_WETTING_MU2 = 2.0
 NON_WETTING_MU1 = 0.01
+NON_WETTING = {"fluid2.viscosity": NON_WETTING_MU2, "fluid1.viscosity": NON_WETTING_MU1}
 
 
 def sessile_sweep(spacings, default_stop=20.0):
@@ -564,16 +567,10 @@ def sessile_sweep(spacings, default_stop=20.0):
     for dr in spacings:
         for angle in SESSILE_ANGLES:
             stop = SESSILE_STOP.get(angle, default_stop)
-            # At 180° the droplet rocks on its shrinking base for longer, and
-            # nothing holds it to the floor once it has left it: the light
-            # fluid's stirring (its spurious currents) would carry it off or
-            # back, so μ₁ is raised there too (docs/method.md).
-            viscosity = NON_WETTING_MU2 if angle == 180.0 else 0.2
-            values = {"numerics.particle_spacing": dr, "fluid2.viscosity": viscosity,
+            values = {"numerics.particle_spacing": dr, "fluid2.viscosity": 0.2,
                       "numerics.viscosity": "implicit",
-                      "contact_angle.advancing": angle, "contact_angle.receding": angle}
-            if angle == 180.0:
-                values["fluid1.viscosity"] = NON_WETTING_MU1
+                      "contact_angle.advancing": angle, "contact_angle.receding": angle,
+                      **(NON_WETTING if angle == 180.0 else {})}
             vtk = tempfile.mkdtemp(prefix="mpldd-sessile-")
             result, wall, why = run_to_end("sessile_droplet", stop, 0.5, dict(values, **{
                 "output.vtk_dir": vtk, "output.vtk_interval": stop}))
@@ -596,7 +593,7 @@ def sessile_sweep(spacings, default_stop=20.0):
                         f"{last['fluid2.contact_angle_left']:.1f}° / {last['fluid2.contact_angle_right']:.1f}° | "
                         f"{angles.min():.1f}–{angles.max():.1f}° / {wetted.min():.1f}–{wetted.max():.1f} mm | "
                         f"{last['kinetic_energy']:.1e} | "
-                        f"{f'μ₂ = {viscosity:g}, μ₁ = {NON_WETTING_MU1:g} Pa·s' if angle == 180.0 else ''} |")
+                        f"{f'μ₂ = {NON_WETTING_MU2:g}, μ₁ = {NON_WETTING_MU1:g} Pa·s' if angle == 180.0 else ''} |")
             if dr == spacings[-1]:
                 shapes[angle] = (*last_points(vtk), last["fluid2.centroid_x"])
             shutil.rmtree(vtk, ignore_errors=True)

@@ -41,6 +41,16 @@ impl VtkSeries {
         }
     }
 
+    /// Writes the points of `simulation` if a file is due at its time on a
+    /// positive interval (with an interval of 0 the caller writes at its own
+    /// output points).
+    pub fn write_if_due(&mut self, simulation: &Simulation) -> io::Result<()> {
+        if self.interval > 0.0 && self.due(simulation.time) {
+            self.write(simulation)?;
+        }
+        Ok(())
+    }
+
     /// Writes the points of `simulation` now and rewrites the collection file.
     /// Files of a later time (left by a run that was rolled back) are dropped
     /// from the collection.

@@ -103,6 +103,11 @@ fn the_triple_line_of_a_cap_shows_its_angle() {
 /// The sessile scene at δr = 0.004 with its droplet a cap of `seed`° (or the
 /// scene's square), the contact angle model at `angle`° (or off), and μ₂ set.
 fn sessile(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> mpldd::simulation::Simulation {
+    sessile_scene(seed, angle, viscosity).build()
+}
+
+/// The scene of [`sessile`].
+fn sessile_scene(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> Scene {
     let mut scene = match seed {
         Some(degrees) => cap(degrees).0,
         None => common::case("sessile_droplet"),
@@ -117,7 +122,12 @@ fn sessile(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> mpldd::simu
         }
         None => scene.effects.contact_angle = false,
     }
-    scene.build()
+    scene
+}
+
+/// N δr² of the droplet's points as seeded (δr = 0.004): its area.
+fn seeded_area(simulation: &mpldd::simulation::Simulation) -> f64 {
+    simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004
 }
 
 /// Runs `simulation` to `time` and measures it there.
@@ -207,16 +217,12 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
         assert!((angle - 60.0).abs() < 4.0, "{:?}", o.contact_angle);
     }
 
-    let mut scene = common::case("sessile_droplet");
-    scene.numerics.particle_spacing = Some(0.004);
+    let mut scene = sessile_scene(None, Some(180.0), 0.5);
     scene.numerics.viscosity = Some(mpldd::settings::ViscosityScheme::Implicit);
     scene.fluid1.viscosity = 0.01;
-    scene.fluid2.viscosity = 0.5;
-    let ca = scene.contact_angle.as_mut().unwrap();
-    (ca.advancing, ca.receding) = (180.0, 180.0);
     let mut simulation = scene.build();
-    let area = simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004;
-    let diameter = 2.0 * (area / std::f64::consts::PI).sqrt();
+    // The 180° cap's height: the circle's diameter.
+    let (diameter, _) = cap_shape(180.0, seeded_area(&simulation));
     let o = run_to(&mut simulation, 8.0);
     println!(
         "square at 180°, t = 8 s: wetted {:.4} m, angles {:.2}° / {:.2}°, height {:+.2} % of the diameter, \
@@ -250,7 +256,7 @@ fn the_square_settles_on_the_cap_of_each_angle() {
     for degrees in [30.0, 60.0, 90.0, 120.0, 150.0] {
         let mut simulation = sessile(None, Some(degrees), 0.2);
         simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
-        let area = simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004;
+        let area = seeded_area(&simulation);
         let o = run_to(&mut simulation, 20.0);
         let (height, length) = cap_shape(degrees, area);
         println!(

@@ -213,19 +213,18 @@ fn run(args: RunArgs) -> Result<(), String> {
     )?;
     // ParaView files as the FMU writes them (output.vtk_dir, every
     // output.vtk_interval of simulated time; 0: at each output step).
-    let mut vtk = if scene.output.vtk_dir.is_empty() {
+    let vtk_dir = &scene.output.vtk_dir;
+    let vtk_failed = |e: std::io::Error| format!("output.vtk_dir = '{vtk_dir}': {e}");
+    let mut vtk = if vtk_dir.is_empty() {
         None
     } else {
-        let dir = &scene.output.vtk_dir;
         let mut series = mpldd::vtk::VtkSeries::new(
-            std::path::Path::new(dir),
+            std::path::Path::new(vtk_dir),
             &scene.name,
             scene.output.vtk_interval,
         )
-        .map_err(|e| format!("output.vtk_dir = '{dir}' cannot be used: {e}"))?;
-        series
-            .write(&sim)
-            .map_err(|e| format!("output.vtk_dir = '{dir}': {e}"))?;
+        .map_err(|e| format!("output.vtk_dir = '{vtk_dir}' cannot be used: {e}"))?;
+        series.write(&sim).map_err(vtk_failed)?;
         Some(series)
     };
     let mut vtk_error = None;
@@ -244,22 +243,18 @@ fn run(args: RunArgs) -> Result<(), String> {
                 last_report = Instant::now();
             }
             if let Some(series) = vtk.as_mut() {
-                if series.interval > 0.0 && series.due(s.time) && vtk_error.is_none() {
-                    vtk_error = series.write(s).err();
-                }
+                vtk_error = series.write_if_due(s).err();
             }
             vtk_error.is_none()
         })
         .map_err(|e| format!("\nstopped: {e}"))?;
-        if let Some(series) = vtk.as_mut() {
-            if let Some(e) = vtk_error.take() {
-                return Err(format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir));
-            }
-            if series.interval == 0.0 || series.due(sim.time) {
-                series
-                    .write(&sim)
-                    .map_err(|e| format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir))?;
-            }
+        if let Some(e) = vtk_error.take() {
+            return Err(vtk_failed(e));
+        }
+        // An interval of 0: a file at each output step, as the FMU writes
+        // one at each communication point.
+        if let Some(series) = vtk.as_mut().filter(|v| v.interval == 0.0) {
+            series.write(&sim).map_err(vtk_failed)?;
         }
         write_row(
             &mut out,
@@ -271,12 +266,11 @@ fn run(args: RunArgs) -> Result<(), String> {
         k += 1;
     }
     // The end of the run, if it fell between two files.
-    if let Some(series) = vtk.as_mut() {
-        if series.files.last().is_some_and(|&(t, _)| t < sim.time) {
-            series
-                .write(&sim)
-                .map_err(|e| format!("output.vtk_dir = '{}': {e}", scene.output.vtk_dir))?;
-        }
+    if let Some(series) = vtk
+        .as_mut()
+        .filter(|v| v.files.last().is_some_and(|&(t, _)| t < sim.time))
+    {
+        series.write(&sim).map_err(vtk_failed)?;
     }
     out.flush().map_err(|e| e.to_string())?;
     if !args.quiet {

@@ -586,12 +586,8 @@ impl Instance {
                 simulation, vtk, ..
             } = run;
             simulation.advance_to(end, |s| {
-                if let (Some(series), Some(interval)) = (vtk.as_mut(), interval) {
-                    if interval > 0.0 && series.due(s.time) && vtk_error.is_none() {
-                        if let Err(e) = series.write(s) {
-                            vtk_error = Some(e);
-                        }
-                    }
+                if let Some(series) = vtk.as_mut().filter(|_| vtk_error.is_none()) {
+                    vtk_error = series.write_if_due(s).err();
                 }
                 true
             })
