@@ -120,7 +120,9 @@ def as_measured(drop, spacing):
     the droplet's axis, met with the wall). On a circular cap they are the
     cap's own; on a drop that gravity flattens the circle reads the half's
     mean bend, not the bend at the wall (the 2 mm water drop at 60°: 52.0° and
-    a wetted length 3.5 % longer)."""
+    a wetted length 3.5 % longer). The unit keeps that circle where its feet
+    lie within 3 spacings of the contour's contact points, as they do on these
+    drops; on a puddle it fits the ends alone, which this does not follow."""
     skip = CONTACT_ANGLE_SKIP * spacing
     keep = np.asarray(drop.y) >= skip
     x, y = np.asarray(drop.x)[keep], np.asarray(drop.y)[keep]

@@ -143,6 +143,90 @@ impl Contour {
     }
 }
 
+/// One connected region of a contour: the interface segments and wetted wall
+/// pieces that chain into its boundary (a droplet with the wall it wets; a
+/// hole in a droplet is a region of its own, of negative area).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Region {
+    /// Its fluid–fluid interface segments, oriented as [`Contour::segments`].
+    pub segments: Vec<[Vector; 2]>,
+    /// Its wetted pieces of the box sides, as [`Contour::wall_segments`].
+    pub wall_segments: Vec<[Vector; 2]>,
+    /// The area its boundary encloses (Green's theorem), m²: negative for a hole.
+    pub area: Real,
+    /// The centroid of that area, m.
+    pub centroid: Vector,
+}
+
+impl Contour {
+    /// The contour's connected regions: segments and wall pieces joined where
+    /// they share an end point (bit-identical, see [`Contour::segments`]). A
+    /// region cut by a periodic side comes out as two, one on each side.
+    pub fn regions(&self) -> Vec<Region> {
+        use std::collections::HashMap;
+        let all: Vec<(&[Vector; 2], bool)> = self
+            .segments
+            .iter()
+            .map(|s| (s, false))
+            .chain(self.wall_segments.iter().map(|s| (s, true)))
+            .collect();
+        // Union–find over the pieces, joined through their end points.
+        let mut parent: Vec<usize> = (0..all.len()).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        let key = |v: &Vector| (v[0].to_bits(), v[1].to_bits());
+        let mut first_at: HashMap<(u64, u64), usize> = HashMap::with_capacity(2 * all.len());
+        for (i, (s, _)) in all.iter().enumerate() {
+            for end in s.iter() {
+                let j = *first_at.entry(key(end)).or_insert(i);
+                let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+        let mut index: HashMap<usize, usize> = HashMap::new();
+        let mut regions: Vec<Region> = Vec::new();
+        for (i, (s, wall)) in all.iter().enumerate() {
+            let r = root(&mut parent, i);
+            let k = *index.entry(r).or_insert_with(|| {
+                regions.push(Region::default());
+                regions.len() - 1
+            });
+            if *wall {
+                regions[k].wall_segments.push(**s);
+            } else {
+                regions[k].segments.push(**s);
+            }
+        }
+        for region in &mut regions {
+            // Green's theorem about the first vertex, for precision.
+            let origin = region
+                .segments
+                .first()
+                .or(region.wall_segments.first())
+                .map_or(Vector::zeros(), |s| s[0]);
+            let (mut twice_area, mut moment) = (0.0, Vector::zeros());
+            for [p, q] in region.segments.iter().chain(&region.wall_segments) {
+                let (a, b) = (p - origin, q - origin);
+                let cross = a[0] * b[1] - a[1] * b[0];
+                twice_area += cross;
+                moment += (a + b) * cross;
+            }
+            region.area = 0.5 * twice_area;
+            region.centroid = if twice_area != 0.0 {
+                origin + moment / (3.0 * twice_area)
+            } else {
+                origin
+            };
+        }
+        regions
+    }
+}
+
 /// Measures the interface contour of the dispersed phase (2D only).
 ///
 /// * `positions`: fluid points of both phases, m; they should roughly fill
@@ -1140,6 +1224,52 @@ mod tests {
             })
             .sum();
         assert!(bottom > 0.29);
+    }
+
+    #[test]
+    fn regions_part_the_droplets_and_keep_their_wetted_walls() {
+        let d = unit_box();
+        let h = 1.0 / 80.0;
+        let pts = lattice(&d, h);
+        // A half disc on the floor, a disc in the air and a disc with a hole.
+        let inside: Vec<bool> = pts
+            .iter()
+            .map(|p| {
+                let r = |c: Vector| (p - c).norm();
+                r(xy(0.3, 0.0)) < 0.2
+                    || r(xy(0.75, 0.3)) < 0.12
+                    || (r(xy(0.6, 0.75)) < 0.2 && r(xy(0.6, 0.75)) > 0.1)
+            })
+            .collect();
+        let c = phase_contour(&pts, &inside, &d, h, 4.0 * h);
+        let mut regions = c.regions();
+        regions.sort_by(|a, b| b.area.total_cmp(&a.area));
+        assert_eq!(
+            regions.len(),
+            4,
+            "{:?}",
+            regions.iter().map(|r| r.area).collect::<Vec<_>>()
+        );
+        let total: Real = regions.iter().map(|r| r.area).sum();
+        assert!(rel(total, c.area).abs() < 1e-10, "{total} vs {}", c.area);
+        // By area: the ring's outer edge, the half disc, the disc, the hole.
+        let [ring, half, air, hole] = [0, 1, 2, 3].map(|k| &regions[k]);
+        assert!(
+            (half.centroid - xy(0.3, 4.0 * 0.2 / (3.0 * PI))).norm() < 0.01,
+            "{:?}",
+            half.centroid
+        );
+        assert!(
+            !half.wall_segments.is_empty() && half.wall_segments.iter().all(|s| s[0][1] == 0.0)
+        );
+        assert!(
+            (air.centroid - xy(0.75, 0.3)).norm() < 1e-3,
+            "{:?}",
+            air.centroid
+        );
+        assert!(air.wall_segments.is_empty() && ring.wall_segments.is_empty());
+        assert!((ring.centroid - xy(0.6, 0.75)).norm() < 1e-3 && hole.area < 0.0);
+        assert!(rel(-hole.area, PI * 0.01).abs() < 0.1, "{}", hole.area);
     }
 
     #[test]

@@ -106,12 +106,8 @@ impl Observables {
         // circles' feet (the contour's wall pieces reach about a spacing
         // beyond or short of the contact points, their kernel's width);
         // elsewhere the contour's wetted length.
-        let floor = wetting::floor_contact(
-            &c2,
-            simulation.domain.min[1],
-            CONTACT_ANGLE_SKIP * spacing,
-            o.centroid[0],
-        );
+        let floor =
+            wetting::floor_contact(&c2, simulation.domain.min[1], CONTACT_ANGLE_SKIP * spacing);
         o.contact_angle = floor.map_or([180.0; 2], |c| {
             [c.angles.0.to_degrees(), c.angles.1.to_degrees()]
         });

@@ -67,3 +67,7 @@ def test_the_units_measurement_reads_a_cap_exactly_and_a_flattened_drop_flatter(
     drop = sessile_drop(0.5 * math.pi * 0.002 ** 2, theta, 0.0728, 998.8, 9.81)
     length, angle = as_measured(drop, spacing=0.0002)
     assert angle < theta - 3.0 and length > drop.wetted_length * 1.02
+    # Its feet lie within the 3 spacings of the contact points where the unit
+    # keeps that circle (else it fits the end alone, which as_measured does
+    # not follow).
+    assert (length - drop.wetted_length) / 2 < 3 * 0.0002
