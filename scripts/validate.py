@@ -814,9 +814,13 @@ def hard_cases():
                 f"{result['fluid2.wetted_length'][-1]:.4f} m, kinetic energy "
                 f"{result['kinetic_energy'][-1]:.1e} J/m")
 
-    for angle in (30.0, 180.0):
-        row(f"sessile square at {angle:g}°, the case's μ₂ = 0.01, 40 s, δr = 0.004", "sessile_droplet",
-            40.0, 0.5, {"numerics.particle_spacing": 0.004, "contact_angle.advancing": angle,
+    # At δr 0.004 the 30° square (225 points) overshoots into a film two or
+    # three spacings thick over the whole floor, which breaks up; its cells'
+    # area then scatters by about 1 % from frame to frame (docs/method.md,
+    # "The hard cases' areas"). The same at 0.003, where the film is resolved.
+    for angle, spacing in ((30.0, 0.004), (30.0, 0.003), (180.0, 0.004)):
+        row(f"sessile square at {angle:g}°, the case's μ₂ = 0.01, 40 s, δr = {spacing:g}", "sessile_droplet",
+            40.0, 0.5, {"numerics.particle_spacing": spacing, "contact_angle.advancing": angle,
                         "contact_angle.receding": angle}, sessile)
     row("sessile square at 60°, 8 points across (δr = 0.0075), μ₂ = 0.2, 20 s", "sessile_droplet",
         20.0, 0.5, {"numerics.particle_spacing": 0.0075, "fluid2.viscosity": 0.2,
