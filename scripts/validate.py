@@ -1081,8 +1081,9 @@ at 120° and 3.1 % from 30 to 90° at δr 0.004, within 1.7 % at every angle at
 Water half discs on the floor, in air, with the case's viscosities, in three
 configurations: no surface tension and no contact angle, surface tension
 alone (the wall then neutral, 90°), both (θ = 60°). Width is the extent of
-the drop's points plus a spacing, height the contour's top over the floor
-(from t = stop/2 on, min–max). The 0.5 m drop (Bond 3.4 × 10⁴) is a dam break
+the drop's points plus a spacing, height the top over the floor of the
+drop's contour, its largest region (from t = stop/2 on, min–max; splashes and
+the pieces of a film that breaks up are not the drop). The 0.5 m drop (Bond 3.4 × 10⁴) is a dam break
 in all three: surface tension and the wall's angle act only over millimetres
 at its edge, and its equilibrium (a puddle 144 m long) lies far beyond the
 4 m box, which its front reaches at t ≈ 0.66 s. The 2 mm drop (Bond 0.54) is

@@ -70,7 +70,8 @@ pub struct Observables {
     pub ppe_iterations: usize,
     /// Last internal step, s.
     pub dt: Real,
-    /// Length of the box sides that fluid 2 covers, from its contour, m.
+    /// Length of floor that the droplet (fluid 2's largest region) wets,
+    /// between the feet of its ends' circles, m: 0 where it is off the floor.
     pub wetted_length: Real,
     /// Apparent contact angles of fluid 2 on the floor at the left and right
     /// ends of its wetted part, from the contour's shape (observables::wetting),
@@ -119,11 +120,9 @@ impl Observables {
         }
         // (Zero where both circles touch the floor at a point, 180°: the
         // contour's wall pieces would count the film it bridges under the
-        // droplet, 37.5 mm at δr 0.004.)
-        o.wetted_length = floor
-            .map(|c| c.wetted_length())
-            .filter(|l| l.is_finite() && *l >= 0.0)
-            .unwrap_or(c2.wetted_length);
+        // droplet, 37.5 mm at δr 0.004; and zero off the floor, where they
+        // counted the ceiling or a side wall the droplet touched.)
+        o.wetted_length = floor.map_or(0.0, |c| c.wetted_length().max(0.0));
         o.circularity = if c2.perimeter > 0.0 {
             2.0 * (std::f64::consts::PI * c2.area).sqrt() / c2.perimeter
         } else {

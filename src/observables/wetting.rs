@@ -59,19 +59,18 @@ impl FloorContact {
     }
 }
 
-/// The droplet's contact with the floor y = `floor`, or None where no region
-/// of the contour wets the floor. The droplet is the largest region that
-/// does ([`Contour::regions`]): satellites that a film sheds into a corner,
-/// or single points, neither move its circles nor count to its wetted
-/// length. The fitted circles' centres lie on the vertical through its
-/// centroid.
+/// The droplet's contact with the floor y = `floor`, or None where it does
+/// not wet the floor. The droplet is the contour's largest region
+/// ([`Contour::regions`]): satellites that a film sheds into a corner, or
+/// single points, neither move its circles nor count to its wetted length,
+/// nor stand for it while it is off the floor. The fitted circles' centres
+/// lie on the vertical through its centroid.
 pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<FloorContact> {
     let tolerance = 1e-9 * (1.0 + floor.abs());
     let on_floor = |s: &&[Vector; 2]| s.iter().all(|x| (x[1] - floor).abs() <= tolerance);
     let droplet = contour
         .regions()
         .into_iter()
-        .filter(|r| r.area > 0.0 && r.wall_segments.iter().any(|s| on_floor(&s)))
         .max_by(|a, b| a.area.total_cmp(&b.area))?;
     let axis = droplet.centroid[0];
     let (left, right) = droplet
@@ -628,7 +627,7 @@ mod tests {
     }
 
     #[test]
-    fn a_satellite_in_the_corner_moves_neither_the_angles_nor_the_wetted_length() {
+    fn a_satellite_in_the_corner_is_not_the_droplet() {
         // A 30° cap and a wedge of fluid 2 in the box's left corner (what a
         // film that broke up left there). The wedge is a region of its own:
         // the cap's measures are those of the cap alone (before, the left
@@ -652,5 +651,12 @@ mod tests {
             "{:?}",
             alone.angles
         );
+        // A droplet off the floor, and the wedge on it: nothing wets the floor
+        // (the wedge measured in its stead had shown a contact).
+        let above = Vector::from([0.22, 0.08]);
+        let off = lattice_shape(spacing, move |x: Vector| {
+            (x - above).norm() <= 0.03 || x[0] + x[1] < 0.03
+        });
+        assert!(floor_contact(&off, 0.0, 2.0 * spacing).is_none());
     }
 }
