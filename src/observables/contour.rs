@@ -188,14 +188,16 @@ impl Contour {
                 parent[a.max(b)] = a.min(b);
             }
         }
-        let mut index: HashMap<usize, usize> = HashMap::new();
+        // Each root's region, in the order the roots first appear.
+        let mut index = vec![usize::MAX; all.len()];
         let mut regions: Vec<Region> = Vec::new();
         for (i, (s, wall)) in all.iter().enumerate() {
             let r = root(&mut parent, i);
-            let k = *index.entry(r).or_insert_with(|| {
+            if index[r] == usize::MAX {
+                index[r] = regions.len();
                 regions.push(Region::default());
-                regions.len() - 1
-            });
+            }
+            let k = index[r];
             if *wall {
                 regions[k].wall_segments.push(**s);
             } else {

@@ -103,10 +103,9 @@ impl Observables {
         o.continuous_area = c1.area;
         o.mode4 = c2.mode4_amplitude(o.centroid);
         // A droplet that wets no floor shows 180°, a circle touching it at a
-        // point. Its wetted length on the floor is that between the fitted
-        // circles' feet (the contour's wall pieces reach about a spacing
-        // beyond or short of the contact points, their kernel's width);
-        // elsewhere the contour's wetted length.
+        // point. Its wetted length on the floor is that between its ends'
+        // feet (the contour's wall pieces reach about a spacing beyond or
+        // short of the contact points, their kernel's width).
         let floor =
             wetting::floor_contact(&c2, simulation.domain.min[1], CONTACT_ANGLE_SKIP * spacing);
         o.contact_angle = floor.map_or([180.0; 2], |c| {

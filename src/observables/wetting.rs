@@ -135,11 +135,16 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         let theta = tangent[1].atan2(tangent[0] * into_droplet);
         (theta.is_finite() && (x - contact).abs() <= reach).then_some((theta, x, 0.0))
     };
+    // The droplet's contour vertices (each segment's two ends, in order).
+    let all: Vec<Vector> = droplet
+        .segments
+        .iter()
+        .flat_map(|s| s.iter().copied())
+        .collect();
     let angle = |contact: Real, into_droplet: Real| -> (Real, Real, Real) {
-        let mut points: Vec<Vector> = droplet
-            .segments
+        let mut points: Vec<Vector> = all
             .iter()
-            .flat_map(|s| s.iter().copied())
+            .copied()
             .filter(|x| x[1] - floor >= skip && (x[0] - axis) * into_droplet <= 0.0)
             .collect();
         points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
@@ -187,11 +192,6 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         // The chord, to the rising vertex above the band, or (a film within
         // it) of all this side's vertices, or (none on this side) of the
         // droplet's.
-        let all: Vec<Vector> = droplet
-            .segments
-            .iter()
-            .flat_map(|s| s.iter().copied())
-            .collect();
         let side: Vec<Vector> = all
             .iter()
             .copied()
@@ -214,14 +214,7 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
     } else {
         0.0
     };
-    let height = droplet
-        .segments
-        .iter()
-        .flat_map(|s| s.iter())
-        .map(|x| x[1])
-        .fold(Real::NAN, Real::max)
-        - floor
-        - lowest;
+    let height = all.iter().map(|x| x[1]).fold(Real::NAN, Real::max) - floor - lowest;
     Some(FloorContact {
         angles: (l.0, r.0),
         feet: (l.1, r.1),
