@@ -15,6 +15,23 @@ pub type Vector = nalgebra::SVector<Real, DIM>;
 /// A d×d tensor, e.g. the LDD moment matrix M_i or its inverse B_i.
 pub type Matrix = nalgebra::SMatrix<Real, DIM, DIM>;
 
+/// A number as messages show it: a whole number as an integer, any other in
+/// the shortest form that reads back exactly, with an exponent where it is
+/// very large or small (`1e300`, not 301 digits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shown(pub Real);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x.fract() == 0.0 && x.abs() < 1e15 {
+            write!(f, "{}", x as i64)
+        } else {
+            write!(f, "{x:?}")
+        }
+    }
+}
+
 /// Builds a vector from a slice of `DIM` components.
 pub fn vector_from_slice(components: &[Real]) -> Vector {
     Vector::from_column_slice(components)

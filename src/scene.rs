@@ -3,7 +3,7 @@
 //! and an error names the field and what is wrong with it.
 
 use crate::domain::Domain;
-use crate::math::{Real, Vector, DIM};
+use crate::math::{Real, Shown, Vector, DIM};
 use crate::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
 use crate::settings::Seeding;
 use crate::settings::{Numerics, Physics};
@@ -164,6 +164,50 @@ impl Region {
         }
     }
 
+    /// The shape's smallest width, m: a circle's smallest diameter, a
+    /// rectangle's shorter side, a polygon's width across its edges (exact
+    /// where it is convex).
+    fn narrowest(&self) -> Real {
+        if let Some(r) = &self.rectangle {
+            (0..DIM)
+                .map(|a| r.max[a] - r.min[a])
+                .fold(Real::INFINITY, Real::min)
+        } else if let Some(c) = &self.circle {
+            2.0 * c.radius * (1.0 - c.mode.map_or(0.0, |m| m[1].abs()))
+        } else if let Some(p) = &self.polygon {
+            let vertices: Vec<Vector> = p.points.iter().map(|v| Vector::from(*v)).collect();
+            let mut width = Real::INFINITY;
+            for (k, a) in vertices.iter().enumerate() {
+                let edge = vertices[(k + 1) % vertices.len()] - a;
+                if edge.norm() == 0.0 {
+                    continue;
+                }
+                let normal = Vector::new(-edge[1], edge[0]) / edge.norm();
+                let reach = vertices
+                    .iter()
+                    .map(|v| (v - a).dot(&normal).abs())
+                    .fold(0.0, Real::max);
+                width = width.min(reach);
+            }
+            width
+        } else {
+            0.0
+        }
+    }
+
+    /// What the shape is, in a few words (for messages).
+    fn shape(&self) -> String {
+        if let Some(r) = &self.rectangle {
+            format!("a rectangle {:?}–{:?} m", r.min, r.max)
+        } else if let Some(c) = &self.circle {
+            format!("a circle of radius {} m", Shown(c.radius))
+        } else if let Some(p) = &self.polygon {
+            format!("a polygon of {} points", p.points.len())
+        } else {
+            "no shape".into()
+        }
+    }
+
     /// Bounding box of the shape.
     fn bounds(&self) -> (Vector, Vector) {
         if let Some(r) = &self.rectangle {
@@ -186,6 +230,10 @@ impl Region {
         }
     }
 }
+
+/// The fewest particle spacings across a fluid region's narrowest width: a
+/// coarser lattice does not resolve its shape (a droplet of one or two points).
+pub const REGION_SPACINGS: Real = 4.0;
 
 /// Layers of conforming rings on each side of a circle's boundary.
 const RING_LAYERS: usize = 3;
@@ -302,6 +350,10 @@ pub struct NumericsSpec {
     pub seeding: Option<crate::settings::Seeding>,
     /// "laplacian" or "full".
     pub viscous_stress: Option<crate::settings::ViscousStress>,
+    /// Most points a run may seed.
+    pub max_points: Option<usize>,
+    /// Most internal steps of one communication step.
+    pub max_internal_steps: Option<usize>,
 }
 
 /// The default experiment.
@@ -468,6 +520,8 @@ impl Scene {
             neighbour_search: s.neighbour_search.unwrap_or(d.neighbour_search),
             seeding: s.seeding.unwrap_or(d.seeding),
             viscous_stress: s.viscous_stress.unwrap_or(d.viscous_stress),
+            max_points: s.max_points.unwrap_or(d.max_points),
+            max_internal_steps: s.max_internal_steps.unwrap_or(d.max_internal_steps),
         }
     }
 
@@ -630,21 +684,30 @@ impl Scene {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(error(field, format!("must be a positive number, got {v}")))
+                Err(error(
+                    field,
+                    format!("must be a positive number, got {}", Shown(v)),
+                ))
             }
         };
         let non_negative = |field: &str, v: Real| {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(error(field, format!("must be zero or positive, got {v}")))
+                Err(error(
+                    field,
+                    format!("must be zero or positive, got {}", Shown(v)),
+                ))
             }
         };
         let fraction = |field: &str, v: Real| {
             if (0.0..=1.0).contains(&v) {
                 Ok(())
             } else {
-                Err(error(field, format!("must lie in [0, 1], got {v}")))
+                Err(error(
+                    field,
+                    format!("must lie in [0, 1], got {}", Shown(v)),
+                ))
             }
         };
         let finite = |field: &str, v: &[Real]| {
@@ -681,26 +744,29 @@ impl Scene {
         if !(numerics.support_factor >= 1.5 && numerics.support_factor <= 6.0) {
             return Err(error(
                 "numerics.support_factor",
-                format!("must lie in [1.5, 6], got {}", numerics.support_factor),
+                format!(
+                    "must lie in [1.5, 6], got {}",
+                    Shown(numerics.support_factor)
+                ),
             ));
         }
         if !(numerics.ppe_tolerance > 0.0 && numerics.ppe_tolerance < 1.0) {
             return Err(error(
                 "numerics.ppe_tolerance",
-                format!("must lie in (0, 1), got {}", numerics.ppe_tolerance),
+                format!("must lie in (0, 1), got {}", Shown(numerics.ppe_tolerance)),
             ));
         }
         if !(numerics.cfl > 0.0 && numerics.cfl <= 1.0) {
             return Err(error(
                 "numerics.cfl",
-                format!("must lie in (0, 1], got {}", numerics.cfl),
+                format!("must lie in (0, 1], got {}", Shown(numerics.cfl)),
             ));
         }
         positive("numerics.viscous_number", numerics.viscous_number)?;
         if numerics.max_time_step.is_nan() || numerics.max_time_step <= 0.0 {
             return Err(error(
                 "numerics.max_time_step",
-                format!("must be positive, got {}", numerics.max_time_step),
+                format!("must be positive, got {}", Shown(numerics.max_time_step)),
             ));
         }
         fraction("numerics.shifting", numerics.shifting)?;
@@ -711,24 +777,26 @@ impl Scene {
         positive("experiment.stop_time", self.experiment.stop_time)?;
         positive("experiment.output_step", self.experiment.output_step)?;
         let extent = self.domain().extent();
-        let cells = (0..DIM)
-            .map(|a| extent[a] / numerics.particle_spacing)
-            .product::<Real>();
-        if cells > 5e7 {
+        let spacing = numerics.particle_spacing;
+        let points = (0..DIM).map(|a| extent[a] / spacing).product::<Real>();
+        if points > numerics.max_points as Real {
             return Err(error(
                 "numerics.particle_spacing",
                 format!(
-                    "{} m gives {cells:.3e} points, more than 5e7",
-                    numerics.particle_spacing
+                    "{} m gives about {} points, more than numerics.max_points = {}; \
+                     take a coarser spacing or raise numerics.max_points",
+                    Shown(spacing),
+                    Shown(points.round()),
+                    numerics.max_points
                 ),
             ));
         }
-        if (0..DIM).any(|a| extent[a] < 2.0 * numerics.particle_spacing) {
+        if (0..DIM).any(|a| extent[a] < 2.0 * spacing) {
             return Err(error(
                 "numerics.particle_spacing",
                 format!(
                     "{} m does not fit two points across the domain",
-                    numerics.particle_spacing
+                    Shown(spacing)
                 ),
             ));
         }
@@ -825,6 +893,27 @@ impl Scene {
                 ));
             }
         }
+        // The narrowest region decides: its message gives the spacing that resolves them all.
+        if let Some((k, r)) = self
+            .regions
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.narrowest() < REGION_SPACINGS * spacing)
+            .min_by(|a, b| a.1.narrowest().total_cmp(&b.1.narrowest()))
+        {
+            return Err(error(
+                "numerics.particle_spacing",
+                format!(
+                    "{} m leaves regions[{k}] ({}) {} spacings across, fewer than the {} a \
+                     fluid region needs to be resolved; take a spacing of at most {} m",
+                    Shown(spacing),
+                    r.shape(),
+                    Shown((r.narrowest() / spacing * 100.0).floor() / 100.0),
+                    REGION_SPACINGS,
+                    Shown(r.narrowest() / REGION_SPACINGS)
+                ),
+            ));
+        }
         let outputs: Vec<&str> = crate::variables::Variable::ALL
             .iter()
             .filter(|v| v.info().causality == crate::variables::Causality::Output)
@@ -869,7 +958,7 @@ impl Scene {
                         if !(0.0..=180.0).contains(&angle) {
                             return Err(error(
                                 field,
-                                format!("must lie in [0, 180] degrees, got {angle}"),
+                                format!("must lie in [0, 180] degrees, got {}", Shown(angle)),
                             ));
                         }
                     }

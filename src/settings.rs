@@ -64,7 +64,7 @@ pub struct Numerics {
     pub cfl: Real,
     /// Viscous number: Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity only).
     pub viscous_number: Real,
-    /// Largest internal time step, s (∞ for none).
+    /// Largest internal time step, s (`Real::MAX` for none).
     pub max_time_step: Real,
     /// Viscous integration scheme.
     pub viscosity: ViscosityScheme,
@@ -87,6 +87,10 @@ pub struct Numerics {
     pub seeding: Seeding,
     /// Which viscous stress the prediction uses.
     pub viscous_stress: ViscousStress,
+    /// Most points a run may seed (checked before anything is allocated).
+    pub max_points: usize,
+    /// Most internal steps one communication step (fmi2DoStep) may take.
+    pub max_internal_steps: usize,
 }
 
 /// The viscous term of the momentum equation.
@@ -119,7 +123,7 @@ impl Default for Numerics {
             ppe_max_iterations: 2000,
             cfl: 0.2,
             viscous_number: 0.1,
-            max_time_step: Real::INFINITY,
+            max_time_step: Real::MAX,
             viscosity: ViscosityScheme::Explicit,
             laplacian: crate::operators::LaplacianKind::Ldd,
             pressure_mean: InterfaceMean::Sharp,
@@ -130,6 +134,8 @@ impl Default for Numerics {
             neighbour_search: NeighbourAlgorithm::CellList,
             seeding: Seeding::Conforming,
             viscous_stress: ViscousStress::Laplacian,
+            max_points: 2_000_000,
+            max_internal_steps: 100_000,
         }
     }
 }
