@@ -101,6 +101,11 @@ impl fmt::Display for SolverError {
                 f,
                 "unstable at t = {time:.6e} s: the mechanical energy grew by {gain:.3e} J/m, more than gravity, the inputs and surface tension can supply (allowed {allowed:.3e} J/m; kinetic energy {kinetic:.3e} J/m); a finer particle_spacing, a smaller max_time_step or more viscosity may help"
             ),
+            SolverError::TimeStepTooSmall { time, dt } if time + dt == *time => write!(
+                f,
+                "time step {dt:.3e} s is below the resolution of the time t = {time:.6e} s \
+                 (t + dt == t in double precision): the run cannot advance"
+            ),
             SolverError::TimeStepTooSmall { time, dt } => {
                 write!(f, "time step {dt:.3e} s too small at t = {time:.6e} s")
             }
@@ -439,7 +444,10 @@ impl Simulation {
         end_time: Real,
         mut on_step: impl FnMut(&Simulation) -> bool,
     ) -> Result<(), SolverError> {
-        let tiny = 1e-12 * end_time.abs().max(1.0);
+        // What is left below `tiny` is rounding, not a step to take; it is at
+        // most a millionth of the stretch, so that a run far from t = 0 still
+        // takes the steps it is asked for (or fails to resolve them, below).
+        let tiny = (1e-12 * end_time.abs().max(1.0)).min(1e-6 * (end_time - self.time));
         while end_time - self.time > tiny {
             self.take_step(end_time - self.time, true)?;
             if end_time - self.time <= tiny {
@@ -455,6 +463,12 @@ impl Simulation {
         } else {
             self.check_energy()
         }
+    }
+
+    /// The largest stable internal step now, s (the limits of
+    /// [`time_step::limits`], without an end time).
+    pub fn stable_time_step(&self) -> Real {
+        self.install(|s| time_step::limits(&s.cloud, &s.physics, &s.numerics).0)
     }
 
     /// The energy budget's check (see [`crate::energy`]): Err where the run
@@ -602,7 +616,11 @@ impl Simulation {
             dt = dt_limit;
             limit = TimeStepLimits::CommunicationPoint;
         }
-        if dt.is_nan() || dt <= 1e-14 * spacing.max(1e-300) || !dt.is_finite() {
+        if dt.is_nan()
+            || dt <= 1e-14 * spacing.max(1e-300)
+            || !dt.is_finite()
+            || start_time + dt == start_time
+        {
             return Err(SolverError::TimeStepTooSmall {
                 time: start_time,
                 dt,

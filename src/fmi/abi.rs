@@ -9,8 +9,10 @@ use super::snapshot::Snapshot;
 use super::state_machine::Call;
 use crate::variables::{Kind, Value};
 use libc::{c_char, c_int, c_uint, c_void, size_t};
+use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
 
 /// fmi2Component.
 pub type fmi2Component = *mut c_void;
@@ -74,17 +76,23 @@ struct Component {
     instance: Instance,
     /// The strings last returned by fmi2GetString (valid until the next call).
     strings: Vec<CString>,
+    /// The FMU states this instance handed out and has not freed, by the
+    /// address an fmi2FMUstate carries; freed with the instance.
+    states: BTreeMap<usize, Box<Snapshot>>,
     /// The last serialised state, by the address of its snapshot.
     serialized: Option<(usize, Vec<u8>)>,
 }
 
-/// What an fmi2FMUstate points at.
-struct StateBox {
-    tag: u64,
-    snapshot: Snapshot,
-}
+/// The components that fmi2Instantiate returned and fmi2FreeInstance has not
+/// freed, by address. A call on any other pointer (freed already, or never
+/// one of this unit's) returns fmi2Error without touching it: a second
+/// fmi2FreeInstance, or a call after it, cannot reach freed memory.
+static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
 
-const STATE_TAG: u64 = 0x6d70_6c64_6453_5441;
+fn live() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
+    // The set stays consistent if a holder panicked: it only inserts and removes.
+    LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
 
 /// The environment's logger with what it needs, copied at instantiation.
 struct Logger {
@@ -165,10 +173,10 @@ unsafe fn with(
     function: &str,
     body: impl FnOnce(&mut Component) -> Status,
 ) -> fmi2Status {
-    if c.is_null() {
+    if c.is_null() || !live().contains(&(c as usize)) {
         return ERROR;
     }
-    // SAFETY: a non-NULL component is one that fmi2Instantiate returned and
+    // SAFETY: a live component is one that fmi2Instantiate returned and
     // fmi2FreeInstance has not freed; the environment calls it from one thread at a time.
     let component = unsafe { &mut *(c as *mut Component) };
     match catch_unwind(AssertUnwindSafe(|| body(component))) {
@@ -181,6 +189,13 @@ unsafe fn with(
             ERROR
         }
     }
+}
+
+/// Logs an fmi2FMUstate that is not a live state of this instance and returns fmi2Error.
+fn not_a_state(instance: &Instance, function: &str) -> Status {
+    instance.error(&format!(
+        "{function}: FMUstate is not a live state of this instance (NULL, freed, or another instance's)"
+    ))
 }
 
 /// Logs a NULL argument and returns fmi2Error.
@@ -246,11 +261,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let sink: super::logging::LogSink =
             Box::new(move |status, category, message| sink.send(status, category, message));
         match Instance::instantiate(&name, &guid, &location, sink, loggingOn == TRUE) {
-            Ok(instance) => Box::into_raw(Box::new(Component {
-                instance,
-                strings: Vec::new(),
-                serialized: None,
-            })) as fmi2Component,
+            Ok(instance) => {
+                let c = Box::into_raw(Box::new(Component {
+                    instance,
+                    strings: Vec::new(),
+                    states: BTreeMap::new(),
+                    serialized: None,
+                }));
+                live().insert(c as usize);
+                c as fmi2Component
+            }
             Err(_) => std::ptr::null_mut(),
         }
     }));
@@ -259,11 +279,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if c.is_null() {
+    // Taken out of the live set first: it is freed once, whatever the caller does next.
+    if c.is_null() || !live().remove(&(c as usize)) {
         return;
     }
-    // SAFETY: a component from fmi2Instantiate, freed once; dropping it joins
-    // the instance's worker threads.
+    // SAFETY: a live component from fmi2Instantiate, now no longer live;
+    // dropping it frees its states and joins the instance's worker threads.
     let _ = catch_unwind(AssertUnwindSafe(|| {
         drop(unsafe { Box::from_raw(c as *mut Component) })
     }));
@@ -440,14 +461,15 @@ pub unsafe extern "C" fn fmi2GetString(
     }
 }
 
-/// The setters: `convert` reads one value from the caller's array.
+/// The setters: `convert` reads one value from the caller's array, or says
+/// why it cannot (a NULL or non-UTF-8 string).
 unsafe fn set<T>(
     c: fmi2Component,
     kind: Kind,
     vr: *const fmi2ValueReference,
     nvr: size_t,
     value: *const T,
-    convert: impl Fn(&T) -> Option<Value>,
+    convert: impl Fn(&T) -> Result<Value, &'static str>,
 ) -> fmi2Status {
     let function = setter_name(kind);
     // SAFETY: see `with`; vr and value hold nvr elements.
@@ -456,9 +478,18 @@ unsafe fn set<T>(
             let (Some(vrs), Some(input)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return null(&comp.instance, function, "vr or value");
             };
-            let Some(values) = input.iter().map(convert).collect::<Option<Vec<Value>>>() else {
-                return null(&comp.instance, function, "a string value");
-            };
+            let mut values = Vec::with_capacity(nvr);
+            for (k, x) in input.iter().enumerate() {
+                match convert(x) {
+                    Ok(v) => values.push(v),
+                    Err(why) => {
+                        return comp.instance.error(&format!(
+                            "{function}: the value for {} {why}",
+                            comp.instance.describe(vrs[k])
+                        ))
+                    }
+                }
+            }
             comp.instance.set(kind, vrs, &values)
         })
     }
@@ -472,7 +503,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: see `set`.
-    unsafe { set(c, Kind::Real, vr, nvr, value, |&x| Some(Value::Real(x))) }
+    unsafe { set(c, Kind::Real, vr, nvr, value, |&x| Ok(Value::Real(x))) }
 }
 
 #[no_mangle]
@@ -485,7 +516,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     // SAFETY: see `set`.
     unsafe {
         set(c, Kind::Integer, vr, nvr, value, |&x| {
-            Some(Value::Integer(x as i64))
+            Ok(Value::Integer(x as i64))
         })
     }
 }
@@ -500,7 +531,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     // SAFETY: see `set`.
     unsafe {
         set(c, Kind::Boolean, vr, nvr, value, |&x| {
-            Some(Value::Boolean(x != 0))
+            Ok(Value::Boolean(x != 0))
         })
     }
 }
@@ -515,36 +546,34 @@ pub unsafe extern "C" fn fmi2SetString(
     // SAFETY: see `set`; each string is copied before the call returns.
     unsafe {
         set(c, Kind::String, vr, nvr, value, |&p| {
-            text(p).map(Value::String)
+            if p.is_null() {
+                return Err("is NULL");
+            }
+            // SAFETY: a non-NULL string from the environment is NUL-terminated.
+            match CStr::from_ptr(p).to_str() {
+                Ok(t) => Ok(Value::String(t.to_owned())),
+                Err(_) => Err("is not valid UTF-8"),
+            }
         })
     }
 }
 
-/// The snapshot behind an fmi2FMUstate, if it is one of this unit's.
-unsafe fn state_of<'a>(state: fmi2FMUstate) -> Option<&'a mut StateBox> {
-    if state.is_null() {
-        return None;
-    }
-    // SAFETY: a state from fmi2GetFMUstate or fmi2DeSerializeFMUstate, not yet freed.
-    let b = unsafe { &mut *(state as *mut StateBox) };
-    (b.tag == STATE_TAG).then_some(b)
-}
-
-/// Puts `snapshot` into the caller's state: into the one `*FMUstate` points
-/// at if it is one of this unit's (FMI lets a state be overwritten), else
-/// into a new one.
-unsafe fn store(FMUstate: *mut fmi2FMUstate, snapshot: Snapshot) {
-    // SAFETY: FMUstate is non-NULL and points at NULL or at a state of this unit.
-    unsafe {
-        match state_of(*FMUstate) {
-            Some(existing) => existing.snapshot = snapshot,
-            None => {
-                *FMUstate = Box::into_raw(Box::new(StateBox {
-                    tag: STATE_TAG,
-                    snapshot,
-                })) as fmi2FMUstate
-            }
+/// Puts `snapshot` into the caller's state: into the one `*FMUstate` names
+/// if it is a live state of this instance (FMI lets a state be overwritten),
+/// else into a new one whose address goes to `*FMUstate`.
+fn store(comp: &mut Component, FMUstate: &mut fmi2FMUstate, snapshot: Snapshot) {
+    let key = *FMUstate as usize;
+    match comp.states.get_mut(&key) {
+        Some(existing) => **existing = snapshot,
+        None => {
+            let boxed = Box::new(snapshot);
+            let key = &*boxed as *const Snapshot as usize;
+            comp.states.insert(key, boxed);
+            *FMUstate = key as fmi2FMUstate;
         }
+    }
+    if comp.serialized.as_ref().is_some_and(|(p, _)| *p == key) {
+        comp.serialized = None;
     }
 }
 
@@ -563,8 +592,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
                 Ok(s) => s,
                 Err(status) => return status,
             };
-            store(FMUstate, snapshot);
-            comp.serialized = None;
+            // SAFETY: FMUstate is non-NULL and points at the caller's fmi2FMUstate.
+            store(comp, &mut *FMUstate, snapshot);
             Status::Ok
         })
     }
@@ -574,13 +603,11 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     // SAFETY: see `with` and `state_of`.
     unsafe {
-        with(c, "fmi2SetFMUstate", |comp| match state_of(FMUstate) {
-            Some(b) => comp.instance.restore(&b.snapshot),
-            None => null(
-                &comp.instance,
-                "fmi2SetFMUstate",
-                "FMUstate (or not a state of this unit)",
-            ),
+        with(c, "fmi2SetFMUstate", |comp| {
+            match comp.states.get(&(FMUstate as usize)) {
+                Some(snapshot) => comp.instance.restore(snapshot),
+                None => not_a_state(&comp.instance, "fmi2SetFMUstate"),
+            }
         })
     }
 }
@@ -596,23 +623,19 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
             if FMUstate.is_null() {
                 return null(&comp.instance, "fmi2FreeFMUstate", "FMUstate");
             }
-            if (*FMUstate).is_null() {
+            // SAFETY: FMUstate is non-NULL and points at the caller's fmi2FMUstate.
+            let state = &mut *FMUstate;
+            if state.is_null() {
                 return Status::Ok;
             }
-            if state_of(*FMUstate).is_none() {
-                return null(&comp.instance, "fmi2FreeFMUstate", "a state of this unit");
+            let key = *state as usize;
+            if comp.states.remove(&key).is_none() {
+                return not_a_state(&comp.instance, "fmi2FreeFMUstate");
             }
-            let mut b = Box::from_raw(*FMUstate as *mut StateBox);
-            b.tag = 0;
-            drop(b);
-            if comp
-                .serialized
-                .as_ref()
-                .is_some_and(|(p, _)| *p == *FMUstate as usize)
-            {
+            if comp.serialized.as_ref().is_some_and(|(p, _)| *p == key) {
                 comp.serialized = None;
             }
-            *FMUstate = std::ptr::null_mut();
+            *state = std::ptr::null_mut();
             Status::Ok
         })
     }
@@ -624,17 +647,12 @@ fn serialized<'a>(
     state: fmi2FMUstate,
     function: &str,
 ) -> Result<&'a [u8], Status> {
-    // SAFETY: see `state_of`.
-    let Some(b) = (unsafe { state_of(state) }) else {
-        return Err(null(
-            &comp.instance,
-            function,
-            "FMUstate (or not a state of this unit)",
-        ));
-    };
     let key = state as usize;
+    let Some(snapshot) = comp.states.get(&key) else {
+        return Err(not_a_state(&comp.instance, function));
+    };
     if comp.serialized.as_ref().is_none_or(|(p, _)| *p != key) {
-        let bytes = comp.instance.serialize(&b.snapshot)?;
+        let bytes = comp.instance.serialize(snapshot)?;
         comp.serialized = Some((key, bytes));
     }
     Ok(&comp.serialized.as_ref().expect("set above").1)
@@ -716,7 +734,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 Ok(s) => s,
                 Err(status) => return status,
             };
-            store(FMUstate, snapshot);
+            // SAFETY: FMUstate is non-NULL and points at the caller's fmi2FMUstate.
+            store(comp, &mut *FMUstate, snapshot);
             Status::Ok
         })
     }
@@ -837,11 +856,9 @@ unsafe fn status_of<T>(
                         *value = x;
                         Status::Ok
                     }
-                    None => {
-                        comp.instance
-                            .error(&format!("{function}: {kind:?} is not of this type"));
-                        Status::Discard
-                    }
+                    None => comp
+                        .instance
+                        .discard(&format!("{function}: {kind:?} is not of this type")),
                 },
                 Err(s) => s,
             }

@@ -5,7 +5,7 @@
 use super::logging::{Category, LogFilter, LogSink};
 use super::snapshot::{RunSnapshot, Snapshot};
 use super::state_machine::{is_allowed, Call, State};
-use crate::math::Real;
+use crate::math::{Real, Shown};
 use crate::model_description::guid;
 use crate::observables::Observables;
 use crate::scene::Scene;
@@ -52,6 +52,8 @@ pub fn resource_path(location: &str) -> Result<PathBuf, String> {
         rest
     } else if location.contains("://") {
         return Err(format!("resource location '{location}' is not a file URI"));
+    } else if location.is_empty() {
+        return Err("the resource location is empty".into());
     } else {
         location
     };
@@ -76,7 +78,13 @@ pub fn resource_path(location: &str) -> Result<PathBuf, String> {
     }
     let path = String::from_utf8(decoded)
         .map_err(|_| format!("resource location '{location}' is not UTF-8 once decoded"))?;
-    Ok(PathBuf::from(path))
+    let path = PathBuf::from(path);
+    if !path.is_absolute() {
+        return Err(format!(
+            "resource location '{location}' is not an absolute path or file URI"
+        ));
+    }
+    Ok(path)
 }
 
 /// A run of the scene: the simulation, its last measured outputs and its ParaView series.
@@ -229,6 +237,12 @@ impl Instance {
         Status::Error
     }
 
+    /// Logs why a request cannot be answered and returns fmi2Discard.
+    pub(crate) fn discard(&self, message: &str) -> Status {
+        self.log(Category::Discard, Status::Discard, message);
+        Status::Discard
+    }
+
     /// Refuses `call` (as `function`) unless the state machine allows it now.
     fn check(&self, call: Call, function: &str) -> Result<(), Status> {
         if is_allowed(call, self.state) {
@@ -277,21 +291,33 @@ impl Instance {
         }
         if !start.is_finite() {
             return self.error(&format!(
-                "fmi2SetupExperiment: startTime = {start} is not finite"
+                "fmi2SetupExperiment: startTime = {} is not finite",
+                Shown(start)
             ));
         }
         if let Some(stop) = stop {
             if stop.is_nan() || stop < start {
                 return self.error(&format!(
-                    "fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}"
+                    "fmi2SetupExperiment: stopTime = {} is before startTime = {}",
+                    Shown(stop),
+                    Shown(start)
                 ));
             }
         }
         if let Some(t) = tolerance {
+            if !(t.is_finite() && t > 0.0) {
+                return self.error(&format!(
+                    "fmi2SetupExperiment: tolerance = {} is not allowed: a defined tolerance must be a positive finite number",
+                    Shown(t)
+                ));
+            }
             self.log(
                 Category::Events,
                 Status::Ok,
-                &format!("fmi2SetupExperiment: tolerance {t} not used; the pressure solve's is numerics.ppe_tolerance"),
+                &format!(
+                    "fmi2SetupExperiment: tolerance {} not used; the pressure solve's is numerics.ppe_tolerance",
+                    Shown(t)
+                ),
             );
         }
         self.start_time = start;
@@ -365,7 +391,20 @@ impl Instance {
             self.state = State::Error;
             return s;
         }
-        let status = self.write_vtk_now("fmi2ExitInitializationMode");
+        // The first ParaView file is written now: a directory that takes no
+        // file is refused here, before the run, like one that cannot be made.
+        if let Some(run) = self.run.as_mut() {
+            if let Some(vtk) = run.vtk.as_mut() {
+                if let Err(e) = vtk.write(&run.simulation) {
+                    let message = format!(
+                        "fmi2ExitInitializationMode: output.vtk_dir = '{}' cannot be written: {e}",
+                        self.scene.output.vtk_dir
+                    );
+                    self.state = State::Error;
+                    return self.error(&message);
+                }
+            }
+        }
         self.state = State::StepComplete;
         let run = self.run.as_ref().expect("built above");
         self.log(
@@ -374,15 +413,15 @@ impl Instance {
             &format!(
                 "fmi2ExitInitializationMode: {} points, spacing {} m, t = {}",
                 run.simulation.cloud.len(),
-                run.simulation.numerics.particle_spacing,
-                self.time
+                Shown(run.simulation.numerics.particle_spacing),
+                Shown(self.time)
             ),
         );
-        status
+        Status::Ok
     }
 
-    /// Writes a ParaView file now if a series is open; a failure stops the
-    /// series with a warning.
+    /// Writes a ParaView file now if a series is open; a failure during the
+    /// run (a full disk) stops the series with a warning, the run goes on.
     fn write_vtk_now(&mut self, function: &str) -> Status {
         let Some(run) = self.run.as_mut() else {
             return Status::Ok;
@@ -497,26 +536,26 @@ impl Instance {
     /// fmi2SetReal / fmi2SetInteger / fmi2SetBoolean / fmi2SetString. Fixed
     /// parameters only before the end of initialisation, inputs also between
     /// steps; the values are range-checked at fmi2ExitInitializationMode, an
-    /// input set between steps at once.
+    /// input set between steps at once. A call with one refused value changes
+    /// nothing: its values are applied together or not at all.
     pub fn set(&mut self, kind: Kind, vrs: &[u32], values: &[Value]) -> Status {
         let function = setter_name(kind);
         if let Err(s) = self.check(Call::SetValues, function) {
             return s;
         }
+        let stepping = self.state == State::StepComplete;
+        let mut scene = self.scene.clone();
         for (&vr, value) in vrs.iter().zip(values) {
             let variable = match self.variable(vr, kind, function) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
             let info = variable.info();
-            let stepping = self.state == State::StepComplete;
             match info.causality {
-                Causality::Parameter if stepping => {
-                    return self.error(&format!(
+                Causality::Parameter if stepping => return self.error(&format!(
                     "{function}: {} is a fixed parameter; set it before fmi2ExitInitializationMode",
                     info.name
-                ))
-                }
+                )),
                 Causality::Parameter | Causality::Input => {}
                 other => {
                     return self.error(&format!(
@@ -529,58 +568,93 @@ impl Instance {
                     ))
                 }
             }
-            let mut scene = self.scene.clone();
             if let Err(e) = variables::set_scene_value(&mut scene, variable, value.clone()) {
                 return self.error(&format!("{function}: {e}"));
             }
-            if stepping {
-                // An input between steps: checked now, applied to the run.
-                if let Err(e) = variables::check_bounds(&scene) {
-                    return self.error(&format!("{function}: {e}"));
-                }
-                if let Some(run) = self.run.as_mut() {
-                    run.simulation.physics.body_acceleration =
-                        crate::math::Vector::from(scene.body_acceleration);
-                }
-            } else {
-                // A parameter changed before the run starts: rebuild it when needed.
-                self.run = None;
-            }
-            self.scene = scene;
         }
+        if stepping {
+            // Inputs between steps: checked now, applied to the run.
+            if let Err(e) = variables::check_bounds(&scene) {
+                return self.error(&format!("{function}: {e}"));
+            }
+            if let Some(run) = self.run.as_mut() {
+                run.simulation.physics.body_acceleration =
+                    crate::math::Vector::from(scene.body_acceleration);
+            }
+        } else if scene != self.scene {
+            // A parameter changed before the run starts: rebuild it when needed.
+            self.run = None;
+        }
+        self.scene = scene;
         Status::Ok
     }
 
+    /// "name (value reference N)" of `vr`, or "value reference N" where this FMU has no such variable.
+    pub fn describe(&self, vr: u32) -> String {
+        match Variable::by_value_reference(vr).filter(|v| self.has[*v as usize]) {
+            Some(v) => format!("{} (value reference {vr})", v.name()),
+            None => format!("value reference {vr}"),
+        }
+    }
+
     /// fmi2DoStep from `current` over `step` seconds, landing exactly on
-    /// `current + step` by internal sub-steps.
+    /// `current + step` by internal sub-steps, at most
+    /// `numerics.max_internal_steps` of them.
     pub fn do_step(&mut self, current: Real, step: Real) -> Status {
         const F: &str = "fmi2DoStep";
         if let Err(s) = self.check(Call::DoStep, F) {
             return s;
         }
-        if !step.is_finite() || step < 0.0 {
+        if !(step.is_finite() && step > 0.0) {
             return self.error(&format!(
-                "{F}: communicationStepSize = {step} is not a non-negative number"
+                "{F}: communicationStepSize = {} is not allowed: it must be a positive finite number",
+                Shown(step)
             ));
         }
         let slack = 1e-9 * self.time.abs().max(1.0);
         if !current.is_finite() || (current - self.time).abs() > slack {
             return self.error(&format!(
-                "{F}: currentCommunicationPoint = {current} does not match the unit's time {}",
-                self.time
+                "{F}: currentCommunicationPoint = {} does not match the unit's time {}",
+                Shown(current),
+                Shown(self.time)
             ));
         }
         let end = self.time + step;
+        if end == self.time {
+            return self.error(&format!(
+                "{F}: communicationStepSize = {} is below the resolution of the time t = {} \
+                 (t + h == t in double precision)",
+                Shown(step),
+                Shown(self.time)
+            ));
+        }
         if let Some(stop) = self.stop_time {
             if end > stop + 1e-9 * stop.abs().max(1.0) {
                 return self.error(&format!(
-                    "{F}: a step to t = {end} goes past the stop time {stop} set in fmi2SetupExperiment"
+                    "{F}: a step to t = {} goes past the stop time {} set in fmi2SetupExperiment",
+                    Shown(end),
+                    Shown(stop)
                 ));
             }
         }
         let run = self.run.as_mut().expect("a run exists in stepComplete");
+        let limit = run.simulation.numerics.max_internal_steps;
+        // Bounded work: a step that would take more internal steps than the
+        // limit at today's stable Δt is refused before any is taken.
+        let stable = run.simulation.stable_time_step();
+        let needed = step / stable;
+        if needed > limit as Real {
+            return self.error(&format!(
+                "{F}: a step of {} s would take about {} internal steps of {:.3e} s, more than \
+                 numerics.max_internal_steps = {limit}; take shorter communication steps or raise the limit",
+                Shown(step),
+                Shown(needed.ceil()),
+                stable
+            ));
+        }
         let interval = run.vtk.as_ref().map(|v| v.interval);
         let mut vtk_error = None;
+        let steps_at_start = run.simulation.steps;
         let result = {
             let Run {
                 simulation, vtk, ..
@@ -589,11 +663,32 @@ impl Instance {
                 if let Some(series) = vtk.as_mut().filter(|_| vtk_error.is_none()) {
                     vtk_error = series.write_if_due(s).err();
                 }
-                true
+                s.steps - steps_at_start < limit as u64
             })
         };
         let steps_before = run.observables.steps;
+        let reached = run.simulation.time;
         match result {
+            Ok(()) if reached < end => {
+                // The limit stopped it: a valid state, short of the end.
+                self.last_successful_time = reached;
+                self.state = State::StepFailed;
+                let observables = self.measure(&self.run.as_ref().expect("run").simulation);
+                self.run.as_mut().expect("run").observables = observables;
+                self.log(
+                    Category::Discard,
+                    Status::Discard,
+                    &format!(
+                        "{F}: the step from t = {} to {} stopped at t = {reached:.9e} after \
+                         numerics.max_internal_steps = {limit} internal steps (the stable step \
+                         shrank to {:.3e} s); the outputs are those at t = {reached:.9e}",
+                        Shown(current),
+                        Shown(end),
+                        self.run.as_ref().expect("run").observables.dt
+                    ),
+                );
+                Status::Discard
+            }
             Ok(()) => {
                 run.simulation.time = end;
                 self.time = end;
@@ -631,9 +726,11 @@ impl Instance {
                 self.last_successful_time = run.simulation.time;
                 self.terminated = true;
                 let message = format!(
-                    "{F}: the step from t = {current} to {end} could not be completed: {e}; \
+                    "{F}: the step from t = {} to {} could not be completed: {e}; \
                      the run stopped at t = {}",
-                    self.last_successful_time
+                    Shown(current),
+                    Shown(end),
+                    Shown(self.last_successful_time)
                 );
                 if e.is_instability() {
                     // The state is no longer a flow: nothing to continue from.
@@ -664,7 +761,8 @@ impl Instance {
         match kind {
             StatusKind::LastSuccessfulTime => Ok(Value::Real(self.last_successful_time)),
             StatusKind::Terminated => Ok(Value::Boolean(self.terminated)),
-            StatusKind::DoStepStatus | StatusKind::PendingStatus => Err(self.error(&format!(
+            // FMI 2.0 (4.2.3): a status the slave cannot give is answered fmi2Discard.
+            StatusKind::DoStepStatus | StatusKind::PendingStatus => Err(self.discard(&format!(
                 "{function}: {kind:?} is not available: steps never return fmi2Pending"
             ))),
         }
