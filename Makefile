@@ -2,6 +2,13 @@
 CARGO ?= cargo
 
 SCENES := $(wildcard cases/*.toml)
+
+# Every build leaves the build machine's paths out of its binaries: the
+# checkout reads as mpldd/, the cargo home (its registry sources) as cargo/.
+CARGO_HOME_DIR := $(or $(CARGO_HOME),$(HOME)/.cargo)
+REMAP := --remap-path-prefix=$(CURDIR)=mpldd --remap-path-prefix=$(CARGO_HOME_DIR)=cargo
+RUSTFLAGS := $(strip $(filter-out $(REMAP),$(RUSTFLAGS)) $(REMAP))
+export RUSTFLAGS
 PYTHON := .venv/bin/python
 
 .PHONY: all build fmu test test-rust test-python demo validate lint bench profile clean

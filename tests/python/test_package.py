@@ -1,5 +1,7 @@
 """What is built: every FMU validates, its archive has the FMI layout, the
 binary exports every FMI 2.0 function and needs only system libraries."""
+import os
+import re
 import subprocess
 import sys
 import zipfile
@@ -66,10 +68,31 @@ def test_scene_effects_decide_the_variables():
     assert not any(n.startswith("contact_angle.") for n in bubble)
     assert "effects.contact_angle" not in bubble
     blob = names("falling_blob")
-    assert "sigma" not in blob and "fluid2.pressure_jump" not in blob
+    assert "sigma" not in blob and "effects.surface_tension" not in blob
     sessile = names("sessile_droplet")
     assert {"contact_angle.advancing", "contact_angle.receding", "contact_angle.static",
             "contact_angle.velocity_scale", "effects.contact_angle"} <= sessile
+
+
+# The outputs of the contract (../shared/design/fmu-contract.md) that mean
+# something in every scene of a dispersed phase, and those of a droplet on a wall.
+CONTRACT_OUTPUTS = {
+    "fluid2.centroid_x", "fluid2.centroid_y", "fluid2.velocity_x", "fluid2.velocity_y",
+    "fluid2.area", "fluid2.width", "fluid2.height", "fluid2.circularity",
+    "fluid2.pressure_jump", "kinetic_energy", "max_speed", "solver.steps", "solver.points",
+    "solver.ppe_iterations", "solver.dt",
+}
+WETTING_OUTPUTS = {"fluid2.wetted_length", "fluid2.contact_angle_left",
+                   "fluid2.contact_angle_right"}
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_each_scene_exposes_every_contract_output_that_means_something_for_it(scene):
+    description = read_model_description(fmu_path(scene))
+    names = {v.name for v in description.modelVariables}
+    outputs = {v.name for v in description.modelVariables if v.causality == "output"}
+    expected = CONTRACT_OUTPUTS | (WETTING_OUTPUTS if "effects.contact_angle" in names else set())
+    assert expected <= outputs, sorted(expected - outputs)
 
 
 def test_start_values_come_from_the_scene():
@@ -96,3 +119,32 @@ def test_binary_exports_every_fmi2_function_and_needs_only_system_libraries():
     for line in libraries.splitlines():
         library = line.strip().split()[0]
         assert library.startswith(SYSTEM_LIBRARIES) or library.startswith("/lib"), line
+
+
+def test_the_binary_is_stripped_and_carries_no_build_paths():
+    binary = Path(extracted("falling_blob")) / "binaries" / "linux64" / "mpldd.so"
+    sections = subprocess.run(["readelf", "-S", "-W", str(binary)], capture_output=True,
+                              text=True, check=True).stdout
+    assert ".debug_info" not in sections and ".symtab" not in sections, sections
+    data = binary.read_bytes()
+    root = Path(__file__).resolve().parents[2]
+    cargo_home = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo"))
+    for path in (str(root), str(cargo_home)):
+        assert path.encode() not in data, f"{path} is embedded in the binary"
+    assert binary.stat().st_size < 8 * 2**20
+
+
+# The glibc the binary needs at most: README and docs/fmu.md state it.
+GLIBC_BASELINE = (2, 34)
+
+
+def test_the_binary_needs_no_newer_glibc_than_the_stated_baseline():
+    binary = Path(extracted("falling_blob")) / "binaries" / "linux64" / "mpldd.so"
+    versions = subprocess.run(["readelf", "-V", "-W", str(binary)], capture_output=True,
+                              text=True, check=True).stdout
+    needed = {tuple(int(p) for p in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", versions)}
+    assert needed and max(needed) <= GLIBC_BASELINE, sorted(needed)
+    root = Path(__file__).resolve().parents[2]
+    stated = "glibc %d.%d" % GLIBC_BASELINE
+    for page in ("README.md", "docs/fmu.md"):
+        assert stated in (root / page).read_text(), f"{page} does not state {stated}"
