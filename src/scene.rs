@@ -477,7 +477,8 @@ impl Scene {
             let field = e.span().map(|_| String::new()).unwrap_or_default();
             error(
                 field,
-                format!("scene does not parse: {}", e.message().trim()) + &location(text, e.span()),
+                format!("scene does not parse: {}", tidy(e.message().trim()))
+                    + &location(text, e.span()),
             )
         })?;
         scene.validate()?;
@@ -657,8 +658,14 @@ impl Scene {
         let before = self.clone();
         let apply = || {
             for (name, value) in values {
-                let variable = crate::variables::Variable::by_name(name)
-                    .ok_or_else(|| error(name, "no such parameter"))?;
+                let variable = crate::variables::Variable::by_name(name).ok_or_else(|| {
+                    let field = if name.trim().is_empty() {
+                        "parameter name"
+                    } else {
+                        name
+                    };
+                    error(field, format!("no such parameter '{}'", quoted(name)))
+                })?;
                 let value = variable.parse(value)?;
                 crate::variables::set_scene_value(self, variable, value)?;
             }
@@ -778,19 +785,6 @@ impl Scene {
         positive("experiment.output_step", self.experiment.output_step)?;
         let extent = self.domain().extent();
         let spacing = numerics.particle_spacing;
-        let points = (0..DIM).map(|a| extent[a] / spacing).product::<Real>();
-        if points > numerics.max_points as Real {
-            return Err(error(
-                "numerics.particle_spacing",
-                format!(
-                    "{} m gives about {} points, more than numerics.max_points = {}; \
-                     take a coarser spacing or raise numerics.max_points",
-                    Shown(spacing),
-                    Shown(points.round()),
-                    numerics.max_points
-                ),
-            ));
-        }
         if (0..DIM).any(|a| extent[a] < 2.0 * spacing) {
             return Err(error(
                 "numerics.particle_spacing",
@@ -848,7 +842,9 @@ impl Scene {
                         return Err(error(
                             format!("{field}.circle.mode"),
                             format!(
-                                "must be [n, amplitude] with a whole n ≥ 2 and |amplitude| < 0.5, got [{n}, {amplitude}]"
+                                        "must be [n, amplitude] with a whole n ≥ 2 and |amplitude| < 0.5, got [{}, {}]",
+                                Shown(n),
+                                Shown(amplitude)
                             ),
                         ));
                     }
@@ -876,15 +872,16 @@ impl Scene {
                 }
             }
             let (lo, hi) = r.bounds();
-            let outside_periodic_ok = |a: usize| domain.periodic[a];
-            if (0..DIM).any(|a| {
-                !outside_periodic_ok(a)
-                    && (lo[a] < domain.min[a] - slack || hi[a] > domain.max[a] + slack)
-            }) {
+            // Along a periodic axis a region may reach past the sides, by at most a period.
+            let reach = |a: usize| if domain.periodic[a] { extent[a] } else { 0.0 } + slack;
+            if (0..DIM)
+                .any(|a| lo[a] < domain.min[a] - reach(a) || hi[a] > domain.max[a] + reach(a))
+            {
                 return Err(error(
                     field,
                     format!(
-                        "extends outside the domain: its bounds {:?}–{:?} are not within {:?}–{:?}",
+                        "extends outside the domain (by more than a period along a periodic axis): \
+                         its bounds {:?}–{:?} are not within {:?}–{:?}",
                         lo.as_slice(),
                         hi.as_slice(),
                         self.domain.min,
@@ -892,6 +889,34 @@ impl Scene {
                     ),
                 ));
             }
+        }
+        // The lattice over the box, and the rings of each circle, seeded
+        // whole before those outside the box are dropped.
+        let rings: Real = match numerics.seeding {
+            Seeding::Lattice => 0.0,
+            Seeding::Conforming => self
+                .regions
+                .iter()
+                .filter_map(|r| r.circle.as_ref())
+                .map(|c| {
+                    let reach = c.radius * (1.0 + c.mode.map_or(0.0, |m| m[1].abs()))
+                        + RING_LAYERS as Real * spacing;
+                    std::f64::consts::PI * (reach / spacing).powi(2)
+                })
+                .sum(),
+        };
+        let points = (0..DIM).map(|a| extent[a] / spacing).product::<Real>() + rings;
+        if points > numerics.max_points as Real {
+            return Err(error(
+                "numerics.particle_spacing",
+                format!(
+                    "{} m gives about {} points, more than numerics.max_points = {}; \
+                     take a coarser spacing or raise numerics.max_points",
+                    Shown(spacing),
+                    Shown(points.round()),
+                    numerics.max_points
+                ),
+            ));
         }
         // The narrowest region decides: its message gives the spacing that resolves them all.
         if let Some((k, r)) = self
@@ -942,48 +967,85 @@ impl Scene {
                 Some(st) => non_negative("sigma", st.sigma)?,
             }
         }
-        if self.effects.contact_angle {
-            match &self.contact_angle {
-                None => {
+        if let (true, None) = (self.effects.contact_angle, &self.contact_angle) {
+            return Err(error(
+                "contact_angle",
+                "the scene has effects.contact_angle but no [contact_angle] table",
+            ));
+        }
+        // The angles are checked with the effect switched off too: a master
+        // reads contact_angle.static from them.
+        if let Some(ca) = &self.contact_angle {
+            for (field, angle) in [
+                ("contact_angle.advancing", ca.advancing),
+                ("contact_angle.receding", ca.receding),
+            ] {
+                if !(0.0..=180.0).contains(&angle) {
                     return Err(error(
-                        "contact_angle",
-                        "the scene has effects.contact_angle but no [contact_angle] table",
-                    ))
+                        field,
+                        format!("must lie in [0, 180] degrees, got {}", Shown(angle)),
+                    ));
                 }
-                Some(ca) => {
-                    for (field, angle) in [
-                        ("contact_angle.advancing", ca.advancing),
-                        ("contact_angle.receding", ca.receding),
-                    ] {
-                        if !(0.0..=180.0).contains(&angle) {
-                            return Err(error(
-                                field,
-                                format!("must lie in [0, 180] degrees, got {}", Shown(angle)),
-                            ));
-                        }
-                    }
-                    if ca.advancing < ca.receding {
-                        return Err(error(
-                            "contact_angle.advancing",
-                            format!(
-                                "must not be below contact_angle.receding ({}), got {}",
-                                ca.receding, ca.advancing
-                            ),
-                        ));
-                    }
-                    positive("contact_angle.velocity_scale", ca.velocity_scale)?;
-                    if self.surface_tension.as_ref().is_none_or(|s| s.sigma <= 0.0) {
-                        return Err(error(
-                            "effects.contact_angle",
-                            "the contact angle model takes σ of the [surface_tension] table, \
-                             which the scene lacks or sets to 0",
-                        ));
-                    }
-                }
+            }
+            if ca.advancing < ca.receding {
+                return Err(error(
+                    "contact_angle.advancing",
+                    format!(
+                        "must not be below contact_angle.receding ({}), got {}",
+                        Shown(ca.receding),
+                        Shown(ca.advancing)
+                    ),
+                ));
+            }
+            positive("contact_angle.velocity_scale", ca.velocity_scale)?;
+            if self.effects.contact_angle
+                && self.surface_tension.as_ref().is_none_or(|s| s.sigma <= 0.0)
+            {
+                return Err(error(
+                    "effects.contact_angle",
+                    "the contact angle model takes σ of the [surface_tension] table, \
+                     which the scene lacks or sets to 0",
+                ));
             }
         }
         Ok(())
     }
+}
+
+/// A value quoted in a message: in full up to 60 characters, else its
+/// start and its length.
+pub fn quoted(text: &str) -> String {
+    const SHOWN: usize = 60;
+    let count = text.chars().count();
+    if count <= SHOWN {
+        text.to_string()
+    } else {
+        let start: String = text.chars().take(SHOWN - 20).collect();
+        format!("{start}… ({count} characters)")
+    }
+}
+
+/// The parser's message with each `quoted` value as [`quoted`] and
+/// [`Shown`] show it: a float of 301 digits becomes 1e300, a string of
+/// 3000 characters its start and length.
+fn tidy(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(512));
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(close) = rest[open + 1..].find('`') else {
+            break;
+        };
+        let value = &rest[open + 1..open + 1 + close];
+        out.push_str(&rest[..=open]);
+        match value.parse::<Real>() {
+            Ok(x) if value.len() > 20 => out.push_str(&Shown(x).to_string()),
+            _ => out.push_str(&quoted(value)),
+        }
+        out.push('`');
+        rest = &rest[open + close + 2..];
+    }
+    out.push_str(&quoted(rest));
+    out
 }
 
 /// " at line L, column C" for a byte span of `text`.

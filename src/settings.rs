@@ -135,7 +135,7 @@ impl Default for Numerics {
             seeding: Seeding::Conforming,
             viscous_stress: ViscousStress::Laplacian,
             max_points: 2_000_000,
-            max_internal_steps: 100_000,
+            max_internal_steps: 10_000,
         }
     }
 }

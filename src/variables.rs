@@ -3,7 +3,7 @@
 //! and input maps onto a [`Scene`]. The FMU, the command line's `--set` and the
 //! generated modelDescription.xml all go through here.
 
-use crate::math::Real;
+use crate::math::{Real, Shown};
 use crate::scene::{ContactAngleSpec, Scene, SceneError, SurfaceTensionSpec};
 
 /// FMI base type of a variable.
@@ -126,7 +126,7 @@ impl Variable {
         let t = text.trim();
         let bad = |what: &str| SceneError {
             field: name.into(),
-            message: format!("'{text}' is not {what}"),
+            message: format!("'{}' is not {what}", crate::scene::quoted(text)),
         };
         Ok(match self.info().kind {
             Kind::Real => Value::Real(t.parse().map_err(|_| bad("a number"))?),
@@ -307,7 +307,10 @@ pub fn set_scene_value(
                 .map_or(e.as_str(), |(_, tail)| tail);
             SceneError {
                 field: field.into(),
-                message: format!("'{text}' is not one of its keywords; expected {expected}"),
+                message: format!(
+                    "'{}' is not one of its keywords; expected {expected}",
+                    crate::scene::quoted(text)
+                ),
             }
         })
     }
@@ -356,14 +359,14 @@ pub fn set_scene_value(
     Ok(())
 }
 
-/// Checks every Real and Integer parameter and input that `scene` has against
-/// the table's bounds (and for NaN); the error names the variable and the value.
+/// Checks every Real and Integer parameter and input against the table's
+/// bounds (and for NaN), those of an effect switched off too (a master may
+/// switch it on again); the error names the variable and the value. A scene
+/// without an effect reads that effect's defaults, which are within bounds.
 pub fn check_bounds(scene: &Scene) -> Result<(), SceneError> {
     for &variable in Variable::ALL {
         let info = variable.info();
-        if !matches!(info.causality, Causality::Parameter | Causality::Input)
-            || !variable.applies_to(scene)
-        {
+        if !matches!(info.causality, Causality::Parameter | Causality::Input) {
             continue;
         }
         let Some(value) = scene_value(scene, variable).and_then(|v| v.real()) else {
@@ -375,7 +378,10 @@ pub fn check_bounds(scene: &Scene) -> Result<(), SceneError> {
             return Err(SceneError {
                 field: info.name.into(),
                 message: format!(
-                    "{value} is not allowed: it must be a finite number in [{low}, {high}]{}",
+                    "{} is not allowed: it must be a finite number in [{}, {}]{}",
+                    Shown(value),
+                    Shown(low),
+                    Shown(high),
                     info.unit.map(|u| format!(" {u}")).unwrap_or_default()
                 ),
             });
