@@ -828,6 +828,18 @@ def hard_cases():
     row("sessile square at 60°, one communication step of 1 s, δr = 0.004, μ₂ = 0.2, 20 s",
         "sessile_droplet", 20.0, 1.0, {"numerics.particle_spacing": 0.004, "fluid2.viscosity": 0.2,
                                        "numerics.viscosity": "implicit"}, sessile)
+
+    def blob(result):
+        return (f"centroid {result['fluid2.centroid_y'][0]:.3f} → {result['fluid2.centroid_y'].min():.3f} m, "
+                f"width {result['fluid2.width'].max():.3f} m")
+
+    # cases.md: a heavy blob falling onto a wall, no single heavy point thrown
+    # into the light fluid farther than a spacing from the interface. Without
+    # surface tension it splashes at the impact; the unit stops a run where
+    # a point's support holds none of its own fluid (docs/fmu.md).
+    row("heavy blob (ρ 800 in 1, μ₂ = 0.11, no surface tension) onto the floor, δr = 0.02",
+        "falling_blob", 2.5, 0.05, {"numerics.particle_spacing": 0.02, "fluid2.density": 800.0,
+                                    "fluid2.viscosity": 0.11}, blob)
     return rows
 
 

@@ -69,6 +69,18 @@ pub enum SolverError {
         /// Kinetic energy now, J/m.
         kinetic: Real,
     },
+    /// A point's support holds no other point of its fluid: the flow
+    /// splashed, or entrained the other fluid, finer than the spacing resolves.
+    StrayPoint {
+        /// Simulated time, s.
+        time: Real,
+        /// Index of the point.
+        point: usize,
+        /// Its fluid, 1 or 2.
+        fluid: u8,
+        /// The support radius, in spacings.
+        support: Real,
+    },
     /// The time step fell below the smallest allowed value.
     TimeStepTooSmall {
         /// Simulated time, s.
@@ -101,6 +113,13 @@ impl fmt::Display for SolverError {
                 f,
                 "unstable at t = {time:.6e} s: the mechanical energy grew by {gain:.3e} J/m, more than gravity, the inputs and surface tension can supply (allowed {allowed:.3e} J/m; kinetic energy {kinetic:.3e} J/m); a finer particle_spacing, a smaller max_time_step or more viscosity may help"
             ),
+            SolverError::StrayPoint { time, point, fluid, support } => write!(
+                f,
+                "unresolved at t = {time:.6e} s: point {point} of fluid {fluid} has no point of \
+                 its fluid within its support radius ({support} spacings): a splash or an \
+                 entrained bubble finer than the particle spacing; a finer particle_spacing, \
+                 more viscosity or surface tension may help"
+            ),
             SolverError::TimeStepTooSmall { time, dt } if time + dt == *time => write!(
                 f,
                 "time step {dt:.3e} s is below the resolution of the time t = {time:.6e} s \
@@ -125,6 +144,7 @@ impl SolverError {
             SolverError::EnergyGrowth { .. }
                 | SolverError::NonFinite { .. }
                 | SolverError::PointLeftDomain { .. }
+                | SolverError::StrayPoint { .. }
         )
     }
 }
@@ -534,6 +554,14 @@ impl Simulation {
             .extend(w.boundary.iter().map(|b| b.position));
         self.search
             .search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
+        if let Some(point) = stray_point(&self.cloud, &w.neighbours) {
+            return Err(SolverError::StrayPoint {
+                time: start_time,
+                point,
+                fluid: self.cloud.phase[point],
+                support: self.numerics.support_factor,
+            });
+        }
         timings.neighbours = clock.lap();
         w.operators.laplacian = self.numerics.laplacian;
         w.operators
@@ -871,6 +899,21 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// The first point whose support holds no other point of its fluid (a
+/// splash, or a bubble of the other fluid, finer than the spacing resolves:
+/// the operators no longer see it as part of its fluid). `neighbours` are
+/// those of the current positions.
+fn stray_point(cloud: &PointCloud, neighbours: &Neighbours) -> Option<usize> {
+    use rayon::prelude::*;
+    let n = cloud.len();
+    (0..n).into_par_iter().find_first(|&i| {
+        !neighbours
+            .of(i)
+            .iter()
+            .any(|&j| (j as usize) < n && cloud.phase[j as usize] == cloud.phase[i])
+    })
 }
 
 /// Keeps each point at least a small gap from the walls it was projected on,

@@ -6,6 +6,7 @@
 mod common;
 
 use mpldd::observables::Observables;
+use mpldd::simulation::SolverError;
 
 #[test]
 fn falling_blob_keeps_its_area() {
@@ -62,4 +63,70 @@ fn falling_blob_keeps_its_area() {
         start.width
     );
     assert!(worst.0 < 0.01 && worst.1 < 0.01, "area changes {worst:?}");
+}
+
+/// A point of one fluid alone inside the other (nothing of its own fluid
+/// within its support radius) stops the run at once, naming the point and its fluid.
+#[test]
+fn a_point_alone_in_the_other_fluid_stops_the_run() {
+    let mut scene = common::case("falling_blob");
+    scene.set("numerics.particle_spacing", "0.05").unwrap();
+    let mut sim = scene.build();
+    let corner = (0..sim.cloud.len())
+        .min_by(|&a, &b| {
+            let d = |i: usize| sim.cloud.position[i].norm();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    assert_eq!(sim.cloud.phase[corner], mpldd::points::CONTINUOUS);
+    sim.cloud.phase[corner] = mpldd::points::DISPERSED;
+    sim.cloud.density[corner] = scene.fluid2.density;
+    let e = sim
+        .step(f64::INFINITY)
+        .expect_err("a lone point of fluid 2 ran on");
+    assert!(
+        matches!(e, SolverError::StrayPoint { point, fluid: 2, .. } if point == corner),
+        "{e}"
+    );
+    assert!(e.is_instability(), "{e}");
+    assert!(e.to_string().contains("of fluid 2"), "{e}");
+}
+
+/// The heavy blob of cases.md's hard cases (ρ 800 in 1, μ₂ 0.11 Pa·s, no
+/// surface tension) splashes at its impact: it either completes with each
+/// fluid's area within 1 % and no point alone in the other fluid, or is
+/// stopped as unresolved, never run on with heavy points scattered through
+/// the light fluid.
+#[test]
+fn the_heavy_blob_completes_its_impact_or_is_stopped_as_unresolved() {
+    let mut scene = common::case("falling_blob");
+    scene
+        .set_all([
+            ("numerics.particle_spacing", "0.04"),
+            ("fluid2.density", "800"),
+            ("fluid2.viscosity", "0.11"),
+        ])
+        .unwrap();
+    let mut sim = scene.build();
+    let start = Observables::measure(&sim);
+    match sim.advance_to(2.5, |_| true) {
+        Ok(()) => {
+            let end = Observables::measure(&sim);
+            assert!(
+                (end.area / start.area - 1.0).abs() < 0.01,
+                "area {} from {}",
+                end.area,
+                start.area
+            );
+        }
+        Err(e) => {
+            println!("stopped: {e}");
+            assert!(matches!(e, SolverError::StrayPoint { .. }), "{e}");
+            assert!(
+                sim.time > 0.5,
+                "stopped before the impact, at t = {}",
+                sim.time
+            );
+        }
+    }
 }

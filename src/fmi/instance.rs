@@ -552,10 +552,12 @@ impl Instance {
             };
             let info = variable.info();
             match info.causality {
-                Causality::Parameter if stepping => return self.error(&format!(
+                Causality::Parameter if stepping => {
+                    return self.error(&format!(
                     "{function}: {} is a fixed parameter; set it before fmi2ExitInitializationMode",
                     info.name
-                )),
+                ))
+                }
                 Causality::Parameter | Causality::Input => {}
                 other => {
                     return self.error(&format!(
