@@ -41,7 +41,7 @@ demo: fmu .venv/ready
 	$(PYTHON) scripts/demo.py target/fmu/rising_bubble.fmu out
 
 ## Full-resolution validation of the surface-tension cases through their FMUs:
-## writes docs/validation.md and docs/validation/*.png (about 55 minutes on 2 cores).
+## writes docs/validation.md and docs/validation/*.png (about 70 minutes on 2 cores).
 validate: fmu .venv/ready
 	$(PYTHON) scripts/validate.py
 
