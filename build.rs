@@ -1,5 +1,5 @@
 //! Turns the FMU's one variable table, `modelDescription/variables.toml`, into
-//! Rust (`$OUT_DIR/variables.rs`, included by `src/variables.rs`) and into the
+//! Rust (`$OUT_DIR/variables.rs`, included by `src/scene/variables.rs`) and into the
 //! table digest that enters every FMU's GUID. A malformed table stops the build
 //! with a message naming the row.
 

@@ -3,9 +3,9 @@
 //! Run with `cargo bench --bench neighbours`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use mpldd::domain::Domain;
-use mpldd::math::{Real, Vector, DIM};
-use mpldd::neighbours::{CellList, KdTree, NeighbourSearch, Neighbours};
+use mpldd::core::domain::Domain;
+use mpldd::core::math::{Real, Vector, DIM};
+use mpldd::core::neighbours::{CellList, KdTree, NeighbourSearch, Neighbours};
 use rand::{Rng, SeedableRng};
 
 /// About `n` points on a lattice of spacing `h` filling a box of aspect ratio

@@ -1,33 +1,26 @@
 //! mpldd: two-phase incompressible flow of droplets, bubbles and contact lines
 //! by multiphase Lagrangian Differencing Dynamics (MP-LDD).
+//!
+//! The layers, each using only those above it in this list
+//! (docs/architecture.md draws them):
+//! - [`core`]: numbers, the domain, the point cloud, neighbours, kernels and
+//!   the LDD operators;
+//! - [`numerics`]: sparse matrices, the linear solvers, multigrid;
+//! - [`physics`]: the settings of a run and each term of the step: walls,
+//!   the interface, pressure, viscosity, shifting, volume, surface tension,
+//!   the contact angle;
+//! - [`simulation`]: the step, the time step, the energy budget;
+//! - [`observables`]: what a run measures;
+//! - [`scene`]: a scene file, its variables and their bounds;
+//! - [`output`]: files for ParaView;
+//! - [`fmi`]: the FMI 2.0 Co-Simulation unit and its packaging.
 #![deny(unsafe_op_in_unsafe_fn)]
 
-pub mod boundary;
-pub mod contact_angle;
-pub mod domain;
-pub mod energy;
+pub mod core;
 pub mod fmi;
-pub mod interface;
-pub mod kernel;
-pub mod linear_solver;
-pub mod math;
-#[path = "../modelDescription/xml.rs"]
-pub mod model_description;
-pub mod multigrid;
-pub mod neighbours;
+pub mod numerics;
 pub mod observables;
-pub mod operators;
-pub mod package;
-pub mod points;
-pub mod pressure;
+pub mod output;
+pub mod physics;
 pub mod scene;
-pub mod settings;
-pub mod shifting;
 pub mod simulation;
-pub mod surface_tension;
-pub mod time_step;
-pub mod variables;
-pub mod viscosity;
-pub mod volume;
-pub mod vtk;
-pub mod walls;

@@ -3,7 +3,7 @@
 
 mod common;
 
-fn run(threads: usize) -> (Vec<mpldd::math::Vector>, Vec<f64>) {
+fn run(threads: usize) -> (Vec<mpldd::core::math::Vector>, Vec<f64>) {
     let mut scene = common::case("falling_blob");
     scene.set("numerics.particle_spacing", "0.01").unwrap();
     scene.set("numerics.threads", &threads.to_string()).unwrap();
@@ -14,8 +14,8 @@ fn run(threads: usize) -> (Vec<mpldd::math::Vector>, Vec<f64>) {
 
 /// How many points differ in position or pressure between two runs.
 fn differing(
-    a: &(Vec<mpldd::math::Vector>, Vec<f64>),
-    b: &(Vec<mpldd::math::Vector>, Vec<f64>),
+    a: &(Vec<mpldd::core::math::Vector>, Vec<f64>),
+    b: &(Vec<mpldd::core::math::Vector>, Vec<f64>),
 ) -> usize {
     (0..a.0.len())
         .filter(|&i| a.0[i] != b.0[i] || a.1[i] != b.1[i])

@@ -78,8 +78,8 @@ fn a_point_alone_in_the_other_fluid_stops_the_run() {
             d(a).total_cmp(&d(b))
         })
         .unwrap();
-    assert_eq!(sim.cloud.phase[corner], mpldd::points::CONTINUOUS);
-    sim.cloud.phase[corner] = mpldd::points::DISPERSED;
+    assert_eq!(sim.cloud.phase[corner], mpldd::core::points::CONTINUOUS);
+    sim.cloud.phase[corner] = mpldd::core::points::DISPERSED;
     sim.cloud.density[corner] = scene.fluid2.density;
     let e = sim
         .step(f64::INFINITY)

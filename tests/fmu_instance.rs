@@ -2,9 +2,9 @@
 //! FMPy are covered by tests/python).
 
 use mpldd::fmi::instance::{Instance, Status, SCENE_FILE};
+use mpldd::fmi::model_description::guid;
 use mpldd::fmi::state_machine::State;
-use mpldd::model_description::guid;
-use mpldd::variables::{Kind, Value, Variable};
+use mpldd::scene::variables::{Kind, Value, Variable};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 

@@ -44,14 +44,14 @@ fn the_good_scene_parses_and_seeds_both_fluids() {
     .unwrap();
     let cloud = scene.seed_points();
     assert_eq!(cloud.len(), 20 * 40);
-    let inside = cloud.count(mpldd::points::DISPERSED);
+    let inside = cloud.count(mpldd::core::points::DISPERSED);
     // A disc of radius 0.25 on a lattice of 0.05: about π·25 = 78.5 points.
     assert!((70..=88).contains(&inside), "{inside} points of fluid 2");
 
     // Conforming (the default): rings along the circle, one point per δr².
     let scene = Scene::from_toml(GOOD).unwrap();
     let cloud = scene.seed_points();
-    let inside = cloud.count(mpldd::points::DISPERSED);
+    let inside = cloud.count(mpldd::core::points::DISPERSED);
     assert!((77..=80).contains(&inside), "{inside} points of fluid 2");
     assert!(
         (cloud.len() as f64 / 800.0 - 1.0).abs() < 0.02,

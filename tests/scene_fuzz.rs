@@ -551,7 +551,7 @@ impl Checker {
             let sets: Vec<(String, String)> = (0..rng.gen_range(1..4))
                 .map(|_| {
                     let name = if rng.gen_bool(0.95) {
-                        mpldd::variables::Variable::ALL
+                        mpldd::scene::variables::Variable::ALL
                             .choose(&mut rng)
                             .unwrap()
                             .name()
@@ -621,7 +621,7 @@ impl Checker {
         let threads = scene.numerics().threads;
         if threads > MAX_THREADS {
             // Checked as try_build checks it, then built with 2 threads.
-            match guarded(|| mpldd::variables::check_bounds(&scene)) {
+            match guarded(|| mpldd::scene::variables::check_bounds(&scene)) {
                 Err(record) => {
                     out.push(Finding::Panic {
                         stage: "variables::check_bounds",
@@ -757,7 +757,7 @@ fn estimated_points(scene: &Scene) -> f64 {
     let numerics = scene.numerics();
     let spacing = numerics.particle_spacing;
     let mut points = lattice_points(scene);
-    if numerics.seeding == mpldd::settings::Seeding::Conforming {
+    if numerics.seeding == mpldd::physics::settings::Seeding::Conforming {
         for c in scene.regions.iter().filter_map(|r| r.circle.as_ref()) {
             let stretch = 1.0 + c.mode.map_or(0.0, |m| m[1].abs());
             let reach = (c.radius * stretch).abs() / spacing + 4.0;

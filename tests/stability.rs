@@ -4,7 +4,7 @@
 
 mod common;
 
-use mpldd::math::Vector;
+use mpldd::core::math::Vector;
 
 #[test]
 fn kicked_closed_box_does_not_gain_energy() {

@@ -29,7 +29,7 @@ fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
     // The droplet's area is what its points carry, N₂·δr² (the contour's
     // area is smoothed low by about 0.7 % here: observables::contour).
     let spacing = sim.numerics.particle_spacing;
-    let area = sim.cloud.count(mpldd::points::DISPERSED) as f64 * spacing * spacing;
+    let area = sim.cloud.count(mpldd::core::points::DISPERSED) as f64 * spacing * spacing;
     let radius = (area / std::f64::consts::PI).sqrt();
     (jumps, speeds, radius, sim.time)
 }

@@ -34,7 +34,7 @@ laplacian = "{laplacian}"
     let k = 2.0 * PI;
     for i in 0..sim.cloud.len() {
         let x = sim.cloud.position[i];
-        sim.cloud.velocity[i] = mpldd::math::Vector::new(
+        sim.cloud.velocity[i] = mpldd::core::math::Vector::new(
             speed * (k * x[0]).sin() * (k * x[1]).cos(),
             -speed * (k * x[0]).cos() * (k * x[1]).sin(),
         );

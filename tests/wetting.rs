@@ -127,7 +127,7 @@ fn sessile_scene(seed: Option<f64>, angle: Option<f64>, viscosity: f64) -> Scene
 
 /// N δr² of the droplet's points as seeded (δr = 0.004): its area.
 fn seeded_area(simulation: &mpldd::simulation::Simulation) -> f64 {
-    simulation.cloud.count(mpldd::points::DISPERSED) as f64 * 0.004 * 0.004
+    simulation.cloud.count(mpldd::core::points::DISPERSED) as f64 * 0.004 * 0.004
 }
 
 /// Runs `simulation` to `time` and measures it there.
@@ -218,7 +218,7 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
     }
 
     let mut scene = sessile_scene(None, Some(180.0), 0.5);
-    scene.numerics.viscosity = Some(mpldd::settings::ViscosityScheme::Implicit);
+    scene.numerics.viscosity = Some(mpldd::physics::settings::ViscosityScheme::Implicit);
     scene.fluid1.viscosity = 0.01;
     let mut simulation = scene.build();
     // The 180° cap's height: the circle's diameter.
@@ -255,7 +255,7 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
 fn the_square_settles_on_the_cap_of_each_angle() {
     for degrees in [30.0, 60.0, 90.0, 120.0, 150.0] {
         let mut simulation = sessile(None, Some(degrees), 0.2);
-        simulation.numerics.viscosity = mpldd::settings::ViscosityScheme::Implicit;
+        simulation.numerics.viscosity = mpldd::physics::settings::ViscosityScheme::Implicit;
         let area = seeded_area(&simulation);
         let o = run_to(&mut simulation, 20.0);
         let (height, length) = cap_shape(degrees, area);

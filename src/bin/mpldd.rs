@@ -11,8 +11,8 @@
 //! prints point-steps per second, peak memory per point and each stage's share.
 
 use mpldd::observables::Observables;
+use mpldd::scene::variables::Variable;
 use mpldd::scene::Scene;
-use mpldd::variables::Variable;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -171,9 +171,9 @@ fn run(args: RunArgs) -> Result<(), String> {
     if !(stop > 0.0 && stop.is_finite()) {
         return Err(format!("--until: {stop} must be a positive time"));
     }
-    let outputs: Vec<Variable> = mpldd::model_description::scene_variables(&scene)
+    let outputs: Vec<Variable> = mpldd::fmi::model_description::scene_variables(&scene)
         .into_iter()
-        .filter(|v| v.info().causality == mpldd::variables::Causality::Output)
+        .filter(|v| v.info().causality == mpldd::scene::variables::Causality::Output)
         .collect();
     let with_jump = outputs.contains(&Variable::Fluid2PressureJump);
     let columns: Vec<&str> = outputs.iter().map(|v| v.name()).collect();
@@ -218,7 +218,7 @@ fn run(args: RunArgs) -> Result<(), String> {
     let mut vtk = if vtk_dir.is_empty() {
         None
     } else {
-        let mut series = mpldd::vtk::VtkSeries::new(
+        let mut series = mpldd::output::vtk::VtkSeries::new(
             std::path::Path::new(vtk_dir),
             &scene.name,
             scene.output.vtk_interval,
@@ -321,9 +321,9 @@ fn pack(args: &[String]) -> Result<(), String> {
         PathBuf::from(scene.file_stem().unwrap_or_default()).with_extension("fmu")
     });
     let library = library
-        .or_else(mpldd::package::default_library)
+        .or_else(mpldd::fmi::package::default_library)
         .ok_or("cannot locate the FMU binary; pass --library")?;
-    mpldd::package::pack(&scene, &library, &output)?;
+    mpldd::fmi::package::pack(&scene, &library, &output)?;
     eprintln!("packed {} -> {}", scene.display(), output.display());
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! The computational box and its periodic directions.
 
-use crate::math::{Real, Vector, DIM};
+use crate::core::math::{Real, Vector, DIM};
 
 /// Axis-aligned box [min, max] that holds the fluid, with optional periodic wrap per axis.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! The LDD weight function W_ij = W(|x_ij| / r_s).
 
-use crate::math::Real;
+use crate::core::math::Real;
 
 /// Weight of a neighbour at distance `distance` for support radius `radius`:
 /// W(q) = (1 − q)², q = r / r_s, zero for q ≥ 1. Dimensionless.

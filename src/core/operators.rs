@@ -14,10 +14,10 @@
 //! exact for quadratics. Where M_i is near singular (one-sided support) it is
 //! regularised by lifting its smallest eigenvalues to `REGULARISATION · tr(M_i)`.
 
-use crate::domain::Domain;
-use crate::kernel::weight;
-use crate::math::{Matrix, Real, Vector, DIM};
-use crate::neighbours::Neighbours;
+use crate::core::domain::Domain;
+use crate::core::kernel::weight;
+use crate::core::math::{Matrix, Real, Vector, DIM};
+use crate::core::neighbours::Neighbours;
 use rayon::prelude::*;
 
 /// Smallest eigenvalue of M_i kept, as a fraction of tr(M_i).
@@ -372,8 +372,8 @@ impl Operators {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neighbours::{BruteForce, NeighbourSearch};
-    use crate::points::lattice;
+    use crate::core::neighbours::{BruteForce, NeighbourSearch};
+    use crate::core::points::lattice;
     use rand::{Rng, SeedableRng};
 
     /// Points on a lattice of spacing h in [0,1]², each moved by a random

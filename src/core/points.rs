@@ -1,6 +1,6 @@
 //! The fluid point cloud in structure-of-arrays form.
 
-use crate::math::{Real, Vector};
+use crate::core::math::{Real, Vector};
 
 /// Which of the two fluids a point belongs to.
 pub type Phase = u8;
@@ -85,7 +85,7 @@ impl PointCloud {
 /// left of the box after a whole number of spacings (so a spacing that does
 /// not divide the box leaves the same gap at both walls, not one gap at one).
 pub fn lattice(min: &Vector, max: &Vector, spacing: Real) -> Vec<Vector> {
-    use crate::math::DIM;
+    use crate::core::math::DIM;
     let mut counts = [0usize; DIM];
     for a in 0..DIM {
         counts[a] = (((max[a] - min[a]) / spacing) + 1e-9).floor().max(0.0) as usize;

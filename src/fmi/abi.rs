@@ -7,7 +7,7 @@
 use super::instance::{getter_name, setter_name, Instance, Status, StatusKind};
 use super::snapshot::Snapshot;
 use super::state_machine::Call;
-use crate::variables::{Kind, Value};
+use crate::scene::variables::{Kind, Value};
 use libc::{c_char, c_int, c_uint, c_void, size_t};
 use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::{CStr, CString};
@@ -980,7 +980,7 @@ mod tests {
             componentEnvironment: &log as *const _ as *mut c_void,
         };
         let name = CString::new("panics").unwrap();
-        let guid = CString::new(crate::model_description::guid(&text)).unwrap();
+        let guid = CString::new(crate::fmi::model_description::guid(&text)).unwrap();
         let location = CString::new(format!("file://{}", dir.display())).unwrap();
         // SAFETY: valid strings and callbacks that outlive the instance.
         let c = unsafe {

@@ -5,13 +5,13 @@
 use super::logging::{Category, LogFilter, LogSink};
 use super::snapshot::{RunSnapshot, Snapshot};
 use super::state_machine::{is_allowed, Call, State};
-use crate::math::{Real, Shown};
-use crate::model_description::guid;
+use crate::core::math::{Real, Shown};
+use crate::fmi::model_description::guid;
 use crate::observables::Observables;
+use crate::output::vtk::VtkSeries;
+use crate::scene::variables::{self, Causality, Kind, Value, Variable};
 use crate::scene::Scene;
 use crate::simulation::Simulation;
-use crate::variables::{self, Causality, Kind, Value, Variable};
-use crate::vtk::VtkSeries;
 use std::path::{Path, PathBuf};
 
 /// fmi2Status.
@@ -172,7 +172,7 @@ impl Instance {
             Err(e) => return fail(format!("fmi2Instantiate: the scene does not load: {e}")),
         };
         let mut has = vec![false; Variable::ALL.len()];
-        for v in crate::model_description::scene_variables(&scene) {
+        for v in crate::fmi::model_description::scene_variables(&scene) {
             has[v as usize] = true;
         }
         let instance = Instance {
@@ -581,7 +581,7 @@ impl Instance {
             }
             if let Some(run) = self.run.as_mut() {
                 run.simulation.physics.body_acceleration =
-                    crate::math::Vector::from(scene.body_acceleration);
+                    crate::core::math::Vector::from(scene.body_acceleration);
             }
         } else if scene != self.scene {
             // A parameter changed before the run starts: rebuild it when needed.

@@ -8,6 +8,8 @@
 pub mod abi;
 pub mod instance;
 pub mod logging;
+pub mod model_description;
+pub mod package;
 pub mod snapshot;
 pub mod state_machine;
 

@@ -1,5 +1,5 @@
 //! Writes a scene's `modelDescription.xml` from the variable table
-//! (`modelDescription/variables.toml`, via [`crate::variables`]): the
+//! (`modelDescription/variables.toml`, via [`crate::scene::variables`]): the
 //! variables the scene has (filtered to its effects and listed outputs), the
 //! scene's values as start values, every unit declared, the log categories,
 //! the default experiment and the GUID.
@@ -8,9 +8,11 @@
 //! built from another table, or a scene edited after packing, is refused at
 //! instantiation (the binary recomputes it from the scene in `resources/`).
 
-use crate::math::Real;
+use crate::core::math::Real;
+use crate::scene::variables::{
+    scene_value, Causality, Kind, Value, Variability, Variable, TABLE_DIGEST,
+};
 use crate::scene::Scene;
-use crate::variables::{scene_value, Causality, Kind, Value, Variability, Variable, TABLE_DIGEST};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 

@@ -3,7 +3,7 @@
 //! `resources/`. Deflate only; forward slashes.
 
 use crate::fmi::instance::SCENE_FILE;
-use crate::model_description::{model_description, MODEL_IDENTIFIER};
+use crate::fmi::model_description::{model_description, MODEL_IDENTIFIER};
 use crate::scene::Scene;
 use std::io::Write;
 use std::path::{Path, PathBuf};

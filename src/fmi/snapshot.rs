@@ -8,12 +8,12 @@
 //! that does not match, or a checksum that does not agree is refused.
 
 use super::state_machine::State;
-use crate::math::Real;
+use crate::core::math::Real;
 use crate::observables::Observables;
+use crate::output::vtk::VtkSeries;
+use crate::scene::variables::TABLE_DIGEST;
 use crate::scene::Scene;
 use crate::simulation::RunState;
-use crate::variables::TABLE_DIGEST;
-use crate::vtk::VtkSeries;
 use sha2::{Digest, Sha256};
 
 /// First bytes of a serialised state.

@@ -11,8 +11,8 @@
 //! scaled by `OVER_CORRECTION`. The cycle is a V-cycle (`CYCLE_INDEX` = 2 gives
 //! W-cycles below the finest level: measured no faster).
 
-use crate::linear_solver::{merge_row, CsrMatrix};
-use crate::math::Real;
+use crate::core::math::Real;
+use crate::numerics::sparse::{merge_row, CsrMatrix};
 use rayon::prelude::*;
 
 /// Relative size of an off-diagonal entry that makes a strong coupling.

@@ -67,8 +67,8 @@
 //! this takes ~20 ms on two cores; when every bin holds both phases it falls
 //! back to O(N (R/δr)²) sums everywhere: ~50–80 ms.
 
-use crate::domain::Domain;
-use crate::math::{Real, Vector, DIM};
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Vector, DIM};
 use rayon::prelude::*;
 
 /// The level-1/2 contour of the smoothed dispersed-phase indicator (2D).

@@ -4,10 +4,10 @@
 pub mod contour;
 pub mod wetting;
 
-use crate::math::{Real, Vector, DIM};
-use crate::points::{PointCloud, DISPERSED};
+use crate::core::math::{Real, Vector, DIM};
+use crate::core::points::{PointCloud, DISPERSED};
+use crate::scene::variables::Variable;
 use crate::simulation::Simulation;
-use crate::variables::Variable;
 
 /// Kernel radius of the phase contours, in δr (observables::contour: about
 /// 0.5 % on a droplet's perimeter and area at 20 δr radius).
@@ -197,7 +197,7 @@ pub fn measured_names() -> Vec<&'static str> {
 /// have no point of the other fluid within the support radius, Pa (the
 /// Laplace pressure of a droplet at rest). 0 when either set is empty.
 pub fn pressure_jump(simulation: &Simulation) -> Real {
-    use crate::neighbours::{NeighbourAlgorithm, Neighbours};
+    use crate::core::neighbours::{NeighbourAlgorithm, Neighbours};
     let cloud = &simulation.cloud;
     let mut neighbours = Neighbours::default();
     let mut search = NeighbourAlgorithm::CellList.build();

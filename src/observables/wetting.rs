@@ -32,7 +32,7 @@
 //! of a spacing's length decides a short fit.
 
 use super::contour::Contour;
-use crate::math::{Real, Vector};
+use crate::core::math::{Real, Vector};
 use std::f64::consts::FRAC_PI_2;
 
 /// The droplet's contact with the floor, from the circles fitted at its ends.
@@ -533,7 +533,7 @@ mod tests {
             }
         }
         let inside: Vec<bool> = positions.iter().map(|&x| inside(x)).collect();
-        let domain = crate::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
+        let domain = crate::core::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
         super::super::contour::phase_contour(
             &positions,
             &inside,

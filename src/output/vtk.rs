@@ -2,7 +2,7 @@
 //! with velocity, pressure, phase and density, and a `.pvd` collection that
 //! lists them with their simulated times.
 
-use crate::math::{Real, DIM};
+use crate::core::math::{Real, DIM};
 use crate::simulation::Simulation;
 use std::fmt::Write as _;
 use std::io;

@@ -21,13 +21,13 @@
 //! A fluid at rest under gravity is then in discrete balance, and a flow
 //! towards a wall meets the pressure that stops it through the divergence.
 
-use crate::math::{Matrix, Real, Vector};
-use crate::walls::{BoundaryPoint, WallCondition, Walls, NO_PARENT};
+use crate::core::math::{Matrix, Real, Vector};
+use crate::physics::walls::{BoundaryPoint, WallCondition, Walls, NO_PARENT};
 
 /// The velocity condition at boundary point `b`: its wall's, or free slip
 /// where it is marked to slip (next to a moving contact line).
 #[inline]
-fn condition(seg: &crate::walls::WallSegment, b: &BoundaryPoint) -> WallCondition {
+fn condition(seg: &crate::physics::walls::WallSegment, b: &BoundaryPoint) -> WallCondition {
     if b.slip {
         WallCondition::FreeSlip
     } else {

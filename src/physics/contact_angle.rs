@@ -13,14 +13,14 @@
 //! tangential force and pressure jump of Eq. 15–16. Without the model the
 //! same triple line continues the interface at 90° (a neutral wall). Points
 //! near a contact point slip on the wall ([`TripleLine::let_slip`]).
-use crate::interface::{phase_of, InterfaceGeometry};
-use crate::math::{Real, Vector};
-use crate::neighbours::Neighbours;
-use crate::operators::Operators;
-use crate::points::PointCloud;
-use crate::settings::{ContactAngle, ContactAngleModel};
-use crate::surface_tension::Mirror;
-use crate::walls::{boundary_of, BoundaryPoint, NO_PARENT};
+use crate::core::math::{Real, Vector};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
+use crate::core::points::PointCloud;
+use crate::physics::interface::{phase_of, InterfaceGeometry};
+use crate::physics::settings::{ContactAngle, ContactAngleModel};
+use crate::physics::surface_tension::Mirror;
+use crate::physics::walls::{boundary_of, BoundaryPoint, NO_PARENT};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -335,7 +335,7 @@ impl TripleLine {
                 let mut seen = [false; 2];
                 for j in std::iter::once(i).chain(neighbours.of(i).iter().map(|&j| j as usize)) {
                     if j < n && wall_layer(j) {
-                        seen[crate::points::fluid_index(phase_of(cloud, boundary, j))] = true;
+                        seen[crate::core::points::fluid_index(phase_of(cloud, boundary, j))] = true;
                     }
                 }
                 if !(seen[0] && seen[1]) {
@@ -348,7 +348,7 @@ impl TripleLine {
                 // the interface within its support: the direction of a chord
                 // above the wall, not the interface's at the wall, and it
                 // differs between points a row apart on the same cap.)
-                let circle = crate::surface_tension::fit_circle(
+                let circle = crate::physics::surface_tension::fit_circle(
                     geometry,
                     operators,
                     neighbours,

@@ -16,11 +16,11 @@
 //! by the phase indicator's gradient ∇χ (Eq. 5). A pair's crossing fraction comes from the signed distances of
 //! both ends to the plane of the interface point nearest to i.
 
-use crate::math::{Matrix, Real, Vector, DIM};
-use crate::neighbours::Neighbours;
-use crate::operators::Operators;
-use crate::points::{PointCloud, DISPERSED};
-use crate::walls::BoundaryPoint;
+use crate::core::math::{Matrix, Real, Vector, DIM};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
+use crate::core::points::{PointCloud, DISPERSED};
+use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
 /// The least distance, in δr, from a point of the denser fluid to the

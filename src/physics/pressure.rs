@@ -8,7 +8,7 @@
 //! ```
 //!
 //! A boundary neighbour b carries p_b = p_s + q_b (the Neumann condition of
-//! the projection, see [`crate::boundary`]), so its coefficient lands on its source point's column
+//! the projection, see [`crate::physics::boundary`]), so its coefficient lands on its source point's column
 //! and q_b moves to the right-hand side. Closed and periodic boxes leave the
 //! level of p free: a weak pull of every row towards the previous pressure fixes it.
 //!
@@ -16,21 +16,21 @@
 //! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i), except at the denser fluid's
 //! points next to the interface, whose gradient takes the pair coefficient's
 //! rule for the normal part only (`denser_side_acceleration`). With the sharp
-//! pair coefficient of [`crate::interface`], a fluid at rest under gravity with
+//! pair coefficient of [`crate::physics::interface`], a fluid at rest under gravity with
 //! a flat interface is in discrete balance to round-off either way.
 
-use crate::boundary::fill_pressure_offsets;
-use crate::interface::{density_of, phase_of, PairFractions};
-use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
-use crate::math::{Matrix, Real, Vector};
-use crate::neighbours::Neighbours;
-use crate::operators::{renormalisation_tensor, Operators};
-use crate::points::{fluid_index, PointCloud, DISPERSED};
-use crate::settings::{
+use crate::core::math::{Matrix, Real, Vector};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::{renormalisation_tensor, Operators};
+use crate::core::points::{fluid_index, PointCloud, DISPERSED};
+use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
+use crate::physics::boundary::fill_pressure_offsets;
+use crate::physics::interface::{density_of, phase_of, PairFractions};
+use crate::physics::settings::{
     InterfaceMean, Numerics, PressureGuess, SurfaceTension, SurfaceTensionModel,
 };
-use crate::surface_tension::InterfaceTension;
-use crate::walls::BoundaryPoint;
+use crate::physics::surface_tension::InterfaceTension;
+use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
 /// Weight of the pull towards the previous pressure that fixes the pressure

@@ -1,8 +1,8 @@
 //! Physical and numerical settings of a run (what a scene or an FMU parameter sets).
 
-use crate::math::{Real, Vector};
-use crate::neighbours::NeighbourAlgorithm;
-use crate::points::Fluid;
+use crate::core::math::{Real, Vector};
+use crate::core::neighbours::NeighbourAlgorithm;
+use crate::core::points::Fluid;
 
 /// How the viscous term of the prediction is integrated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -24,7 +24,7 @@ pub enum InterfaceMean {
     /// 2 φ_i φ_j / (φ_i + φ_j): flux-continuous for an interface midway between the points.
     Harmonic,
     /// 1/(θ/φ_i + (1−θ)/φ_j) with θ where the interface cuts the pair
-    /// (see [`crate::interface`]): flux-continuous wherever it lies (the default).
+    /// (see [`crate::physics::interface`]): flux-continuous wherever it lies (the default).
     Sharp,
 }
 
@@ -69,7 +69,7 @@ pub struct Numerics {
     /// Viscous integration scheme.
     pub viscosity: ViscosityScheme,
     /// Which Laplacian weights (Eq. 6 as printed, or corrected).
-    pub laplacian: crate::operators::LaplacianKind,
+    pub laplacian: crate::core::operators::LaplacianKind,
     /// Interface average of 1/ρ in the pressure equation.
     pub pressure_mean: InterfaceMean,
     /// Interface average of μ in the viscous term.
@@ -77,7 +77,7 @@ pub struct Numerics {
     /// Particle shifting coefficient (0 switches shifting off).
     pub shifting: Real,
     /// Fraction of a fluid's number-density error removed per Courant step
-    /// (0 switches the volume correction off; see [`crate::volume`]).
+    /// (0 switches the volume correction off; see [`crate::physics::volume`]).
     pub volume_correction: Real,
     /// Worker threads, 0 = all cores.
     pub threads: usize,
@@ -125,7 +125,7 @@ impl Default for Numerics {
             viscous_number: 0.1,
             max_time_step: Real::MAX,
             viscosity: ViscosityScheme::Explicit,
-            laplacian: crate::operators::LaplacianKind::Ldd,
+            laplacian: crate::core::operators::LaplacianKind::Ldd,
             pressure_mean: InterfaceMean::Sharp,
             viscosity_mean: InterfaceMean::Sharp,
             shifting: 0.05,
@@ -220,7 +220,7 @@ pub enum ContactAngleModel {
 impl ContactAngle {
     /// θ_s of Eq. 11–12, rad.
     pub fn static_angle(&self) -> Real {
-        crate::contact_angle::static_angle(self.advancing, self.receding)
+        crate::physics::contact_angle::static_angle(self.advancing, self.receding)
     }
 }
 
@@ -242,7 +242,7 @@ pub struct Physics {
 impl Physics {
     /// The fluid of phase `phase` (1 or 2).
     pub fn fluid(&self, phase: u8) -> &Fluid {
-        &self.fluids[crate::points::fluid_index(phase)]
+        &self.fluids[crate::core::points::fluid_index(phase)]
     }
 
     /// ρ̄ = (ρ₁ + ρ₂)/2, kg/m³: the capillary time step's density and the one

@@ -4,13 +4,13 @@
 //! interface stays sharp (except towards a gap that opened between the
 //! fluids), and towards a wall no nearer than half a spacing.
 
-use crate::domain::Domain;
-use crate::interface::InterfaceGeometry;
-use crate::kernel::{weight, weight_derivative};
-use crate::math::{Real, Vector, DIM};
-use crate::neighbours::Neighbours;
-use crate::points::{PointCloud, DISPERSED};
-use crate::walls::BoundaryPoint;
+use crate::core::domain::Domain;
+use crate::core::kernel::{weight, weight_derivative};
+use crate::core::math::{Real, Vector, DIM};
+use crate::core::neighbours::Neighbours;
+use crate::core::points::{PointCloud, DISPERSED};
+use crate::physics::interface::InterfaceGeometry;
+use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
 /// Largest shift per step as a fraction of δr.
@@ -130,7 +130,7 @@ pub fn shift(
             }
             _ => {}
         }
-        let walls = &boundary[crate::walls::boundary_of(boundary, i)];
+        let walls = &boundary[crate::physics::walls::boundary_of(boundary, i)];
         // Where the other fluid has drawn back (its nearest point further than
         // GAP·δr: a gap opened between the fluids), the point may move towards
         // it by up to half the excess: otherwise nothing fills a gap normal to
@@ -152,7 +152,10 @@ pub fn shift(
         }
         // Towards a wall no nearer than WALL_GAP·δr (the first row of a
         // lattice); points already nearer do not approach it.
-        for b in walls.iter().filter(|b| b.parent == crate::walls::NO_PARENT) {
+        for b in walls
+            .iter()
+            .filter(|b| b.parent == crate::physics::walls::NO_PARENT)
+        {
             let along = d.dot(&b.normal);
             let limit = (WALL_GAP * spacing - b.distance).min(0.0);
             if along < limit {
@@ -171,7 +174,7 @@ pub fn shift(
 /// Position of boundary point `k` for the current (moved) fluid positions.
 fn ghost_position(boundary: &[BoundaryPoint], positions: &[Vector], k: usize) -> Vector {
     let b = &boundary[k];
-    let base = if b.parent == crate::walls::NO_PARENT {
+    let base = if b.parent == crate::physics::walls::NO_PARENT {
         positions[b.source as usize]
     } else {
         ghost_position(boundary, positions, b.parent as usize)

@@ -16,14 +16,14 @@
 //! point along the normal of the wall's angle (90° without the contact angle
 //! model, the wall's own line; θ_d with wall adhesion).
 
-use crate::interface::{phase_of, InterfaceGeometry};
-use crate::kernel;
-use crate::math::{Real, Vector, DIM};
-use crate::neighbours::Neighbours;
-use crate::operators::Operators;
-use crate::points::{PointCloud, DISPERSED};
-use crate::settings::SurfaceTension;
-use crate::walls::BoundaryPoint;
+use crate::core::kernel;
+use crate::core::math::{Real, Vector, DIM};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
+use crate::core::points::{PointCloud, DISPERSED};
+use crate::physics::interface::{phase_of, InterfaceGeometry};
+use crate::physics::settings::SurfaceTension;
+use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
 /// Per-point surface tension data of one step.
@@ -45,7 +45,7 @@ impl InterfaceTension {
         operators: &Operators,
         neighbours: &Neighbours,
         cloud: &PointCloud,
-        triple_line: Option<&crate::contact_angle::TripleLine>,
+        triple_line: Option<&crate::physics::contact_angle::TripleLine>,
         radius: Real,
     ) {
         let n = cloud.len();
@@ -246,7 +246,7 @@ pub(crate) fn fit_circle(
     if samples.len() < 6 {
         return None;
     }
-    let (a, centre) = crate::math::pratt_circle(&samples)?;
+    let (a, centre) = crate::core::math::pratt_circle(&samples)?;
     let curvature = if a == 0.0 {
         0.0
     } else {

@@ -2,15 +2,15 @@
 //! printed), and with `numerics.viscous_stress = "full"` the rest of the
 //! stress ∇·(μ(∇u + ∇uᵀ)), (∇u)ᵀ∇μ, where the viscosity jumps.
 
-use crate::boundary::velocity_map;
-use crate::interface::{own_point, PairFractions};
-use crate::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
-use crate::math::{Matrix, Real, Vector, DIM};
-use crate::neighbours::Neighbours;
-use crate::operators::Operators;
-use crate::points::PointCloud;
-use crate::settings::InterfaceMean;
-use crate::walls::{BoundaryPoint, Walls};
+use crate::core::math::{Matrix, Real, Vector, DIM};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
+use crate::core::points::PointCloud;
+use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
+use crate::physics::boundary::velocity_map;
+use crate::physics::interface::{own_point, PairFractions};
+use crate::physics::settings::InterfaceMean;
+use crate::physics::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 
 /// μ of point or boundary point `j` (a boundary point takes its source's).
@@ -109,7 +109,7 @@ impl Default for ImplicitViscosity {
         // cheapest per step (measured with `mpldd profile` at 10⁵ points:
         // 171 ms against 275 ms with block ILU(0) and more with multigrid).
         let mut solver = BiCgStab::default();
-        solver.preconditioner.kind = crate::linear_solver::PreconditionerKind::Jacobi;
+        solver.preconditioner.kind = crate::numerics::linear_solver::PreconditionerKind::Jacobi;
         ImplicitViscosity {
             matrix: CsrMatrix::default(),
             rhs: Vec::new(),

@@ -27,10 +27,10 @@
 //! volume only while the points lie evenly: the bubble's crowded interface
 //! rows (C ≈ 1.08) and thinned interior (0.95) kept it while the volume grew.
 
-use crate::math::Real;
-use crate::neighbours::Neighbours;
-use crate::operators::Operators;
-use crate::points::{fluid_index, Phase};
+use crate::core::math::Real;
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
+use crate::core::points::{fluid_index, Phase};
 
 /// The fluids' initial number densities C̄_f(0) (continuous, dispersed).
 pub type Reference = [Real; 2];
@@ -98,7 +98,7 @@ impl NumberDensity {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::points::{CONTINUOUS, DISPERSED};
+    use crate::core::points::{CONTINUOUS, DISPERSED};
 
     /// Per point, for three points of the continuous fluid and one of the dispersed.
     fn per_point(mean: Reference, reference: &Reference, rate: Real) -> Vec<Real> {

@@ -10,7 +10,7 @@
 //! the approximate projection unstable next to walls (measured; see
 //! docs/method.md).
 
-use crate::math::{Real, Vector};
+use crate::core::math::{Real, Vector};
 
 /// The velocity condition a wall imposes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

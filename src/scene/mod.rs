@@ -2,13 +2,15 @@
 //! read from TOML files. Unknown keys are refused; every value is checked,
 //! and an error names the field and what is wrong with it.
 
-use crate::domain::Domain;
-use crate::math::{Real, Shown, Vector, DIM};
-use crate::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
-use crate::settings::Seeding;
-use crate::settings::{Numerics, Physics};
+pub mod variables;
+
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Shown, Vector, DIM};
+use crate::core::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
+use crate::physics::settings::Seeding;
+use crate::physics::settings::{Numerics, Physics};
+use crate::physics::walls::{Polyline, WallCondition, Walls};
 use crate::simulation::Simulation;
-use crate::walls::{Polyline, WallCondition, Walls};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
@@ -331,13 +333,13 @@ pub struct NumericsSpec {
     /// Largest internal step, s.
     pub max_time_step: Option<Real>,
     /// "explicit" or "implicit".
-    pub viscosity: Option<crate::settings::ViscosityScheme>,
+    pub viscosity: Option<crate::physics::settings::ViscosityScheme>,
     /// "ldd" (as printed) or "corrected".
-    pub laplacian: Option<crate::operators::LaplacianKind>,
+    pub laplacian: Option<crate::core::operators::LaplacianKind>,
     /// "sharp", "harmonic" or "arithmetic".
-    pub pressure_mean: Option<crate::settings::InterfaceMean>,
+    pub pressure_mean: Option<crate::physics::settings::InterfaceMean>,
     /// "sharp", "harmonic" or "arithmetic".
-    pub viscosity_mean: Option<crate::settings::InterfaceMean>,
+    pub viscosity_mean: Option<crate::physics::settings::InterfaceMean>,
     /// Shifting coefficient.
     pub shifting: Option<Real>,
     /// See [`Numerics::volume_correction`].
@@ -345,11 +347,11 @@ pub struct NumericsSpec {
     /// Worker threads (0 = all cores).
     pub threads: Option<usize>,
     /// "cell_list", "kd_tree" or "brute_force".
-    pub neighbour_search: Option<crate::neighbours::NeighbourAlgorithm>,
+    pub neighbour_search: Option<crate::core::neighbours::NeighbourAlgorithm>,
     /// "conforming" (rings along circle boundaries) or "lattice".
-    pub seeding: Option<crate::settings::Seeding>,
+    pub seeding: Option<crate::physics::settings::Seeding>,
     /// "laplacian" or "full".
-    pub viscous_stress: Option<crate::settings::ViscousStress>,
+    pub viscous_stress: Option<crate::physics::settings::ViscousStress>,
     /// Most points a run may seed.
     pub max_points: Option<usize>,
     /// Most internal steps of one communication step.
@@ -379,7 +381,7 @@ impl Default for Experiment {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
-    /// Observable names (outputs of [`crate::variables::Variable`]); empty = all that apply.
+    /// Observable names (outputs of [`crate::scene::variables::Variable`]); empty = all that apply.
     #[serde(default)]
     pub observables: Vec<String>,
     /// Directory for ParaView files of the points; empty = none.
@@ -398,10 +400,10 @@ pub struct SurfaceTensionSpec {
     pub sigma: Real,
     /// "jump" (Young–Laplace jump in the pressure equation) or "csf".
     #[serde(default)]
-    pub model: crate::settings::SurfaceTensionModel,
+    pub model: crate::physics::settings::SurfaceTensionModel,
     /// "young_laplace", "none" or "printed".
     #[serde(default)]
-    pub initial_guess: crate::settings::PressureGuess,
+    pub initial_guess: crate::physics::settings::PressureGuess,
 }
 
 /// The dynamic contact angle model's parameters (method.md, Eq. 11–16).
@@ -417,7 +419,7 @@ pub struct ContactAngleSpec {
     pub velocity_scale: Real,
     /// How the angle acts at the triple line.
     #[serde(default)]
-    pub model: crate::settings::ContactAngleModel,
+    pub model: crate::physics::settings::ContactAngleModel,
 }
 
 fn unit_speed() -> Real {
@@ -533,7 +535,7 @@ impl Scene {
             gravity: Vector::from(self.gravity),
             body_acceleration: Vector::from(self.body_acceleration),
             surface_tension: match (&self.surface_tension, self.effects.surface_tension) {
-                (Some(st), true) => Some(crate::settings::SurfaceTension {
+                (Some(st), true) => Some(crate::physics::settings::SurfaceTension {
                     sigma: st.sigma,
                     model: st.model,
                     initial_guess: st.initial_guess,
@@ -541,7 +543,7 @@ impl Scene {
                 _ => None,
             },
             contact_angle: match (&self.contact_angle, self.effects.contact_angle) {
-                (Some(ca), true) => Some(crate::settings::ContactAngle {
+                (Some(ca), true) => Some(crate::physics::settings::ContactAngle {
                     advancing: ca.advancing.to_radians(),
                     receding: ca.receding.to_radians(),
                     velocity_scale: ca.velocity_scale,
@@ -658,16 +660,17 @@ impl Scene {
         let before = self.clone();
         let apply = || {
             for (name, value) in values {
-                let variable = crate::variables::Variable::by_name(name).ok_or_else(|| {
-                    let field = if name.trim().is_empty() {
-                        "parameter name"
-                    } else {
-                        name
-                    };
-                    error(field, format!("no such parameter '{}'", quoted(name)))
-                })?;
+                let variable =
+                    crate::scene::variables::Variable::by_name(name).ok_or_else(|| {
+                        let field = if name.trim().is_empty() {
+                            "parameter name"
+                        } else {
+                            name
+                        };
+                        error(field, format!("no such parameter '{}'", quoted(name)))
+                    })?;
                 let value = variable.parse(value)?;
-                crate::variables::set_scene_value(self, variable, value)?;
+                crate::scene::variables::set_scene_value(self, variable, value)?;
             }
             self.validate()
         };
@@ -680,7 +683,7 @@ impl Scene {
 
     /// A fresh run of this scene at t = 0, after checking every value.
     pub fn try_build(&self) -> Result<Simulation, SceneError> {
-        crate::variables::check_bounds(self)?;
+        crate::scene::variables::check_bounds(self)?;
         self.validate()?;
         Ok(self.build())
     }
@@ -939,9 +942,9 @@ impl Scene {
                 ),
             ));
         }
-        let outputs: Vec<&str> = crate::variables::Variable::ALL
+        let outputs: Vec<&str> = crate::scene::variables::Variable::ALL
             .iter()
-            .filter(|v| v.info().causality == crate::variables::Causality::Output)
+            .filter(|v| v.info().causality == crate::scene::variables::Causality::Output)
             .map(|v| v.name())
             .collect();
         if let Some(bad) = self

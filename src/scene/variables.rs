@@ -3,7 +3,7 @@
 //! and input maps onto a [`Scene`]. The FMU, the command line's `--set` and the
 //! generated modelDescription.xml all go through here.
 
-use crate::math::{Real, Shown};
+use crate::core::math::{Real, Shown};
 use crate::scene::{ContactAngleSpec, Scene, SceneError, SurfaceTensionSpec};
 
 /// FMI base type of a variable.
@@ -233,8 +233,11 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
         V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
         V::ContactAngleStatic => Value::Real(angles.map_or(90.0, |a| {
-            crate::contact_angle::static_angle(a.advancing.to_radians(), a.receding.to_radians())
-                .to_degrees()
+            crate::physics::contact_angle::static_angle(
+                a.advancing.to_radians(),
+                a.receding.to_radians(),
+            )
+            .to_degrees()
         })),
         V::ContactAngleVelocityScale => Value::Real(angles.map_or(1.0, |a| a.velocity_scale)),
         V::NumericsParticleSpacing => Value::Real(numerics.particle_spacing),

@@ -10,9 +10,9 @@
 //! that no physical source supplied. Moving walls do work that is not
 //! accounted, so scenes with them are not checked.
 
-use crate::math::{Real, Vector, DIM};
+use crate::core::math::{Real, Vector, DIM};
+use crate::core::points::DISPERSED;
 use crate::observables::dispersed_contour;
-use crate::points::DISPERSED;
 use crate::simulation::Simulation;
 
 /// Allowed gain, as a fraction of the energy in play (kinetic energy,

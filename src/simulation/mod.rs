@@ -1,24 +1,27 @@
 //! A run: the point cloud, its walls and settings, and the projection time
 //! step that advances it (method.md, "One time step").
 
-use crate::boundary;
-use crate::domain::Domain;
-use crate::interface::InterfaceGeometry;
-use crate::math::{Real, Vector};
-use crate::neighbours::{NeighbourSearch, Neighbours};
-use crate::operators::Operators;
-use crate::points::PointCloud;
-use crate::pressure::PressureSolver;
-use crate::settings::{
+pub mod energy;
+pub mod time_step;
+
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Vector};
+use crate::core::neighbours::{NeighbourSearch, Neighbours};
+use crate::core::operators::Operators;
+use crate::core::points::PointCloud;
+use crate::physics::boundary;
+use crate::physics::interface::InterfaceGeometry;
+use crate::physics::pressure::PressureSolver;
+use crate::physics::settings::{
     ContactAngleModel, Numerics, Physics, SurfaceTensionModel, ViscosityScheme, ViscousStress,
 };
-use crate::shifting;
-use crate::time_step::{self, TimeStepLimits};
-use crate::viscosity::{self, ImplicitViscosity};
-use crate::walls::{BoundaryPoint, Walls};
+use crate::physics::shifting;
+use crate::physics::viscosity::{self, ImplicitViscosity};
+use crate::physics::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::Arc;
+use time_step::TimeStepLimits;
 
 /// Why a step could not be completed.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,7 +61,7 @@ pub enum SolverError {
         position: Vector,
     },
     /// The mechanical energy grew beyond what gravity, the inputs and the
-    /// surface energy can supply (see [`crate::energy`]): the run is unstable.
+    /// surface energy can supply (see [`crate::simulation::energy`]): the run is unstable.
     EnergyGrowth {
         /// Simulated time, s.
         time: Real,
@@ -243,11 +246,11 @@ struct Workspace {
     predicted: Vec<Vector>,
     shift: Vec<Vector>,
     /// Curvature and Young–Laplace jumps (scenes with surface tension).
-    tension: crate::surface_tension::InterfaceTension,
+    tension: crate::physics::surface_tension::InterfaceTension,
     /// Where the interface meets a wall (scenes with the contact angle model).
-    triple_line: crate::contact_angle::TripleLine,
+    triple_line: crate::physics::contact_angle::TripleLine,
     /// The one sparse-matrix buffer, lent to the viscous and the pressure solve in turn.
-    matrix: crate::linear_solver::CsrMatrix,
+    matrix: crate::numerics::linear_solver::CsrMatrix,
 }
 
 /// A two-phase flow run.
@@ -277,13 +280,13 @@ pub struct Simulation {
     pool: WorkerPool,
     /// E(0) of the energy budget, from the state of the first step (None
     /// before it and where the budget cannot be checked: moving walls).
-    energy_budget: Option<crate::energy::Budget>,
+    energy_budget: Option<crate::simulation::energy::Budget>,
     /// Work of the inputs so far, J/m.
     input_work: Real,
     /// The fluids' mean number densities at the first step (volume.rs).
-    volume_reference: Option<crate::volume::Reference>,
+    volume_reference: Option<crate::physics::volume::Reference>,
     /// The contact line's ends and their speeds (scenes with the contact angle model).
-    contact_lines: crate::contact_angle::ContactLines,
+    contact_lines: crate::physics::contact_angle::ContactLines,
 }
 
 /// What a run needs to continue exactly where it was: the points, the clock
@@ -303,9 +306,9 @@ pub struct RunState {
     /// Work of the inputs so far, J/m (the energy budget's W).
     pub input_work: Real,
     /// The fluids' mean number densities that the volume correction keeps.
-    pub volume_reference: Option<crate::volume::Reference>,
+    pub volume_reference: Option<crate::physics::volume::Reference>,
     /// The contact line's ends and their speeds.
-    pub contact_lines: crate::contact_angle::ContactLines,
+    pub contact_lines: crate::physics::contact_angle::ContactLines,
 }
 
 /// The run's own worker threads. Dropping it ends them and waits until each
@@ -390,8 +393,8 @@ impl Simulation {
     /// Starts the energy budget from the current state where it can be
     /// checked (no moving walls).
     fn start_energy_budget(&mut self) {
-        self.energy_budget =
-            crate::energy::checkable(self).then(|| self.install(crate::energy::Budget::start));
+        self.energy_budget = crate::simulation::energy::checkable(self)
+            .then(|| self.install(crate::simulation::energy::Budget::start));
     }
 
     /// Runs `work` in this run's thread pool (so that nothing of it uses
@@ -448,7 +451,7 @@ impl Simulation {
     }
 
     /// The triple line of the last step (empty without the contact angle model).
-    pub fn triple_line(&self) -> &crate::contact_angle::TripleLine {
+    pub fn triple_line(&self) -> &crate::physics::contact_angle::TripleLine {
         &self.work.triple_line
     }
 
@@ -478,7 +481,10 @@ impl Simulation {
             }
         }
         // The last step checked already where it was one of every CHECK_EVERY.
-        if self.steps.is_multiple_of(crate::energy::CHECK_EVERY) {
+        if self
+            .steps
+            .is_multiple_of(crate::simulation::energy::CHECK_EVERY)
+        {
             Ok(())
         } else {
             self.check_energy()
@@ -491,13 +497,13 @@ impl Simulation {
         self.install(|s| time_step::limits(&s.cloud, &s.physics, &s.numerics).0)
     }
 
-    /// The energy budget's check (see [`crate::energy`]): Err where the run
+    /// The energy budget's check (see [`crate::simulation::energy`]): Err where the run
     /// has gained energy that no physical source supplied.
     pub fn check_energy(&self) -> Result<(), SolverError> {
         let Some(budget) = &self.energy_budget else {
             return Ok(());
         };
-        let now = self.install(crate::energy::measure);
+        let now = self.install(crate::simulation::energy::measure);
         match budget.excess(&now, self.input_work) {
             None => Ok(()),
             Some((gain, allowed)) => Err(SolverError::EnergyGrowth {
@@ -525,7 +531,10 @@ impl Simulation {
         let pool = self.pool.pool();
         let report = pool.install(|| self.step_in_pool(dt_limit, split_last))?;
         self.last_step = report;
-        if self.steps.is_multiple_of(crate::energy::CHECK_EVERY) {
+        if self
+            .steps
+            .is_multiple_of(crate::simulation::energy::CHECK_EVERY)
+        {
             self.check_energy()?;
         }
         Ok(report)
@@ -586,7 +595,7 @@ impl Simulation {
         } else {
             // Eq. 13's line speed is averaged over a few capillary periods of a spacing.
             let filter_time = contact_angle.map_or(0.0, |m| {
-                crate::contact_angle::LINE_SPEED_PERIODS
+                crate::physics::contact_angle::LINE_SPEED_PERIODS
                     * (self.physics.mean_density() * spacing.powi(3) / m.sigma).sqrt()
             });
             w.triple_line.update(
@@ -622,7 +631,7 @@ impl Simulation {
                 w.triple_line.add_jumps(model, spacing, &mut w.tension.jump);
             }
         }
-        let surface = surface_tension.map(|settings| crate::pressure::SurfaceTerms {
+        let surface = surface_tension.map(|settings| crate::physics::pressure::SurfaceTerms {
             tension: &w.tension,
             settings,
             spacing,
@@ -764,7 +773,7 @@ impl Simulation {
         // one (volume.rs).
         let volume_source = (self.numerics.volume_correction > 0.0)
             .then(|| {
-                crate::volume::NumberDensity::measure(
+                crate::physics::volume::NumberDensity::measure(
                     &w.operators,
                     &w.neighbours,
                     &self.cloud.phase,
@@ -858,9 +867,9 @@ impl Simulation {
             limit,
         };
         if self.energy_budget.is_some() {
-            let a = crate::energy::working_acceleration(self);
+            let a = crate::simulation::energy::working_acceleration(self);
             if a.norm_squared() > 0.0 {
-                self.input_work += dt * crate::energy::power(self, &a);
+                self.input_work += dt * crate::simulation::energy::power(self, &a);
             }
         }
         self.time += dt;
@@ -927,7 +936,7 @@ fn keep_off_walls(
     let gap = 0.1 * spacing;
     for b in boundary
         .iter()
-        .filter(|b| b.parent == crate::walls::NO_PARENT)
+        .filter(|b| b.parent == crate::physics::walls::NO_PARENT)
     {
         let s = b.source as usize;
         let seg = &walls.segments[b.segment as usize];

@@ -1,8 +1,8 @@
 //! The adaptive time step: Δt = min(CFL, body force, viscous, capillary, next communication point).
 
-use crate::math::Real;
-use crate::points::PointCloud;
-use crate::settings::{Numerics, Physics, ViscosityScheme};
+use crate::core::math::Real;
+use crate::core::points::PointCloud;
+use crate::physics::settings::{Numerics, Physics, ViscosityScheme};
 use rayon::prelude::*;
 
 /// Which limit set the time step.

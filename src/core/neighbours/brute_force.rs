@@ -1,8 +1,8 @@
 //! All-pairs O(N²) search: the reference the fast searches are tested against.
 
-use super::{NeighbourSearch, Neighbours};
-use crate::domain::Domain;
-use crate::math::{Real, Vector};
+use super::lists::{NeighbourSearch, Neighbours};
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Vector};
 
 /// Checks every pair; exact and slow.
 #[derive(Clone, Copy, Debug, Default)]

@@ -12,15 +12,15 @@
 //! then gathered into the rows in index order. The result does not depend on
 //! the thread count.
 //!
-//! Distances are computed exactly as [`BruteForce`](super::BruteForce) does
+//! Distances are computed exactly as [`BruteForce`](super::brute_force::BruteForce) does
 //! (`domain.separation(&xi, &xj).norm_squared() <= radius²`), so both searches
 //! return the same lists bit for bit, even for points at exactly the radius.
 
 use rayon::prelude::*;
 
-use super::{NeighbourSearch, Neighbours};
-use crate::domain::Domain;
-use crate::math::{Real, Vector, DIM};
+use super::lists::{NeighbourSearch, Neighbours};
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Vector, DIM};
 
 /// Points handled by one parallel work unit.
 pub(super) const CHUNK: usize = 1024;
@@ -529,7 +529,7 @@ pub(crate) mod tests {
     //! Checks against [`BruteForce`]; the helpers are shared with the k-d tree tests.
 
     use super::*;
-    use crate::neighbours::BruteForce;
+    use crate::core::neighbours::BruteForce;
     use rand::{Rng, SeedableRng};
 
     /// Deterministic random generator for the tests.
@@ -806,7 +806,7 @@ pub(crate) mod tests {
 
     #[test]
     fn every_algorithm_agrees() {
-        use crate::neighbours::NeighbourAlgorithm;
+        use crate::core::neighbours::NeighbourAlgorithm;
         let pts = random_points(2000, Vector::zeros(), Vector::from_element(1.0), 13);
         let mut periodic = [false; DIM];
         periodic[DIM - 1] = true;

@@ -4,7 +4,7 @@
 //! box along periodic axes). Each query collects the tree's candidates within a
 //! slightly enlarged radius, around the query point and, when it is within a
 //! radius of a periodic side, around its images shifted by ± the period; the
-//! candidates are then tested exactly as [`BruteForce`](super::BruteForce)
+//! candidates are then tested exactly as [`BruteForce`](super::brute_force::BruteForce)
 //! does (`domain.separation(&xi, &xj).norm_squared() <= radius²`), deduplicated
 //! and sorted, so both searches return the same lists bit for bit.
 
@@ -14,9 +14,9 @@ use rayon::prelude::*;
 use super::cell_list::{
     candidate_radius, degenerate_period, empty_rows, is_finite, prefix_sum, split_rows, CHUNK,
 };
-use super::{NeighbourSearch, Neighbours};
-use crate::domain::Domain;
-use crate::math::{Real, Vector, DIM};
+use super::lists::{NeighbourSearch, Neighbours};
+use crate::core::domain::Domain;
+use crate::core::math::{Real, Vector, DIM};
 
 /// The kiddo tree type: f64 coordinates, u32 items (point indices).
 type Tree = kiddo::ImmutableKdTree<Real, DIM>;
@@ -224,7 +224,7 @@ impl NeighbourSearch for KdTree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neighbours::cell_list::tests::{
+    use crate::core::neighbours::cell_list::tests::{
         jittered_lattice, reuse, suite, thread_count_independent,
     };
 

@@ -1,0 +1,3 @@
+//! Files a run writes for other tools.
+
+pub mod vtk;
