@@ -24,7 +24,8 @@ use rayon::prelude::*;
 pub const REGULARISATION: Real = 1e-4;
 
 /// Where Σ_j L_ij |x_ij|² < this fraction of Σ_j W_ij |x_ij|², the renormalised
-/// Laplacian weights are degenerate and L_ij = W_ij is used instead.
+/// Laplacian weights are degenerate: least-squares weights replace them, and
+/// plain L_ij = W_ij only where those are singular too.
 pub const LAPLACIAN_FALLBACK: Real = 0.05;
 
 /// The per-point and per-pair quantities of the LDD operators, for the fluid
@@ -45,7 +46,7 @@ pub struct Operators {
     pub laplacian_weight: Vec<Real>,
     /// Number of points whose M_i needed regularisation in the last update.
     pub regularised: usize,
-    /// Number of points whose Laplacian fell back to plain weights (see [`LAPLACIAN_FALLBACK`]).
+    /// Number of points whose Laplacian weights were replaced (see [`LAPLACIAN_FALLBACK`]).
     pub laplacian_fallbacks: usize,
     /// Which Laplacian weights are built.
     pub laplacian: LaplacianKind,
