@@ -37,7 +37,7 @@ fn instance(tag: &str) -> (Instance, Log) {
 }
 
 fn vr(v: Variable) -> u32 {
-    v.info().value_reference
+    mpldd::fmi::variables::value_reference(v)
 }
 
 fn real(i: &mut Instance, v: Variable) -> f64 {

@@ -45,7 +45,8 @@
 //! points than the domain's lattice that validation bounds (the rings of a
 //! circle larger than a periodic domain) is a finding.
 
-use mpldd::scene::{Scene, SceneError};
+use mpldd::scene::error::SceneError;
+use mpldd::scene::Scene;
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -621,10 +622,10 @@ impl Checker {
         let threads = scene.numerics().threads;
         if threads > MAX_THREADS {
             // Checked as try_build checks it, then built with 2 threads.
-            match guarded(|| mpldd::scene::variables::check_bounds(&scene)) {
+            match guarded(|| scene.check_bounds()) {
                 Err(record) => {
                     out.push(Finding::Panic {
-                        stage: "variables::check_bounds",
+                        stage: "Scene::check_bounds",
                         record,
                     });
                     return;

@@ -11,7 +11,7 @@
 //! prints point-steps per second, peak memory per point and each stage's share.
 
 use mpldd::observables::Observables;
-use mpldd::scene::variables::Variable;
+use mpldd::scene::variables::{scene_variables, Role, Variable};
 use mpldd::scene::Scene;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -171,9 +171,9 @@ fn run(args: RunArgs) -> Result<(), String> {
     if !(stop > 0.0 && stop.is_finite()) {
         return Err(format!("--until: {stop} must be a positive time"));
     }
-    let outputs: Vec<Variable> = mpldd::fmi::model_description::scene_variables(&scene)
+    let outputs: Vec<Variable> = scene_variables(&scene.effects, &scene.output.observables)
         .into_iter()
-        .filter(|v| v.info().causality == mpldd::scene::variables::Causality::Output)
+        .filter(|v| v.info().role == Role::Output)
         .collect();
     let with_jump = outputs.contains(&Variable::Fluid2PressureJump);
     let columns: Vec<&str> = outputs.iter().map(|v| v.name()).collect();
@@ -192,8 +192,8 @@ fn run(args: RunArgs) -> Result<(), String> {
     };
     let write_row = |out: &mut Box<dyn Write>, o: &Observables| -> Result<(), String> {
         let mut line = format!("{:.9e}", o.time);
-        for c in &columns {
-            line.push_str(&format!(",{:.9e}", o.get(c).unwrap_or(f64::NAN)));
+        for v in &outputs {
+            line.push_str(&format!(",{:.9e}", v.measured(o).unwrap_or(f64::NAN)));
         }
         writeln!(out, "{line}").map_err(|e| e.to_string())
     };

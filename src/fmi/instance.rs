@@ -7,9 +7,10 @@ use super::snapshot::{RunSnapshot, Snapshot};
 use super::state_machine::{is_allowed, Call, State};
 use crate::core::math::{Real, Shown};
 use crate::fmi::model_description::guid;
+use crate::fmi::variables::{by_value_reference, fmi, Causality};
 use crate::observables::Observables;
 use crate::output::vtk::VtkSeries;
-use crate::scene::variables::{self, Causality, Kind, Value, Variable};
+use crate::scene::variables::{scene_variables, Kind, Value, Variable};
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use std::path::{Path, PathBuf};
@@ -172,7 +173,7 @@ impl Instance {
             Err(e) => return fail(format!("fmi2Instantiate: the scene does not load: {e}")),
         };
         let mut has = vec![false; Variable::ALL.len()];
-        for v in crate::fmi::model_description::scene_variables(&scene) {
+        for v in scene_variables(&scene.effects, &scene.output.observables) {
             has[v as usize] = true;
         }
         let instance = Instance {
@@ -471,7 +472,7 @@ impl Instance {
 
     /// The variable with value reference `vr`, if this FMU has it and it is of `kind`.
     fn variable(&self, vr: u32, kind: Kind, function: &str) -> Result<Variable, Status> {
-        match Variable::by_value_reference(vr) {
+        match by_value_reference(vr) {
             Some(v) if self.has[v as usize] => {
                 if v.info().kind == kind {
                     Ok(v)
@@ -492,7 +493,7 @@ impl Instance {
 
     /// The value of `variable` now.
     fn value_of(&mut self, variable: Variable, function: &str) -> Result<Value, Status> {
-        if variable.info().causality == Causality::Output {
+        if fmi(variable).causality == Causality::Output {
             if self.state == State::InitializationMode {
                 self.ensure_run(function)?;
             }
@@ -502,7 +503,7 @@ impl Instance {
                     variable.name()
                 )));
             };
-            let value = run.observables.value(variable).ok_or_else(|| {
+            let value = variable.measured(&run.observables).ok_or_else(|| {
                 self.error(&format!("{function}: {} is not measured", variable.name()))
             })?;
             return Ok(match variable.info().kind {
@@ -510,7 +511,9 @@ impl Instance {
                 _ => Value::Real(value),
             });
         }
-        Ok(variables::scene_value(&self.scene, variable)
+        Ok(self
+            .scene
+            .value(variable)
             .expect("parameters and inputs have values"))
     }
 
@@ -551,7 +554,7 @@ impl Instance {
                 Err(s) => return s,
             };
             let info = variable.info();
-            match info.causality {
+            match fmi(variable).causality {
                 Causality::Parameter if stepping => {
                     return self.error(&format!(
                     "{function}: {} is a fixed parameter; set it before fmi2ExitInitializationMode",
@@ -570,13 +573,13 @@ impl Instance {
                     ))
                 }
             }
-            if let Err(e) = variables::set_scene_value(&mut scene, variable, value.clone()) {
+            if let Err(e) = scene.set_value(variable, value.clone()) {
                 return self.error(&format!("{function}: {e}"));
             }
         }
         if stepping {
             // Inputs between steps: checked now, applied to the run.
-            if let Err(e) = variables::check_bounds(&scene) {
+            if let Err(e) = scene.check_bounds() {
                 return self.error(&format!("{function}: {e}"));
             }
             if let Some(run) = self.run.as_mut() {
@@ -593,7 +596,7 @@ impl Instance {
 
     /// "name (value reference N)" of `vr`, or "value reference N" where this FMU has no such variable.
     pub fn describe(&self, vr: u32) -> String {
-        match Variable::by_value_reference(vr).filter(|v| self.has[*v as usize]) {
+        match by_value_reference(vr).filter(|v| self.has[*v as usize]) {
             Some(v) => format!("{} (value reference {vr})", v.name()),
             None => format!("value reference {vr}"),
         }

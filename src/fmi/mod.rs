@@ -2,8 +2,9 @@
 //! exported `fmi2…` function turns pointers into slices and strings and calls
 //! a method of [`instance::Instance`], the safe instance type, inside
 //! `catch_unwind`. [`state_machine`] holds the one table of which call is legal
-//! in which state. Nothing outside this module knows FMI exists, except the
-//! variable table it shares with the command line.
+//! in which state. [`variables`] is the FMI side of the variable table whose
+//! scene side is [`crate::scene::variables`]. Nothing outside this module
+//! knows FMI exists.
 
 pub mod abi;
 pub mod instance;
@@ -12,5 +13,6 @@ pub mod model_description;
 pub mod package;
 pub mod snapshot;
 pub mod state_machine;
+pub mod variables;
 
 pub use instance::{Instance, Status};

@@ -1,5 +1,6 @@
 //! Writes a scene's `modelDescription.xml` from the variable table
-//! (`modelDescription/variables.toml`, via [`crate::scene::variables`]): the
+//! (`modelDescription/variables.toml`, via [`crate::scene::variables`] and
+//! [`crate::fmi::variables`]): the
 //! variables the scene has (filtered to its effects and listed outputs), the
 //! scene's values as start values, every unit declared, the log categories,
 //! the default experiment and the GUID.
@@ -9,9 +10,8 @@
 //! instantiation (the binary recomputes it from the scene in `resources/`).
 
 use crate::core::math::Real;
-use crate::scene::variables::{
-    scene_value, Causality, Kind, Value, Variability, Variable, TABLE_DIGEST,
-};
+use crate::fmi::variables::{fmi, type_name, Causality, Variability, TABLE_DIGEST};
+use crate::scene::variables::{scene_variables, Kind, Value};
 use crate::scene::Scene;
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -73,24 +73,10 @@ fn real(v: Real) -> String {
     format!("{v:?}")
 }
 
-/// The variables an FMU of `scene` has, in table order: those of its effects
-/// and, of the outputs, those it lists (all when it lists none) that this
-/// build measures. The XML, the instance and the command line's columns all
-/// take the set from here.
-pub fn scene_variables(scene: &Scene) -> Vec<Variable> {
-    let measured = crate::observables::measured_names();
-    Variable::ALL
-        .iter()
-        .copied()
-        .filter(|v| v.applies_to(scene))
-        .filter(|v| v.info().causality != Causality::Output || measured.contains(&v.name()))
-        .collect()
-}
-
 /// The description of an FMU of `scene` (file text `scene_text`).
 /// Fails with the name of a unit the table uses but this writer does not know.
 pub fn model_description(scene: &Scene, scene_text: &str) -> Result<String, String> {
-    let variables = scene_variables(scene);
+    let variables = scene_variables(&scene.effects, &scene.output.observables);
     let mut xml = String::new();
     writeln!(xml, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>").unwrap();
     writeln!(
@@ -164,25 +150,26 @@ pub fn model_description(scene: &Scene, scene_text: &str) -> Result<String, Stri
     let mut initial_unknowns = Vec::new();
     for (k, &v) in variables.iter().enumerate() {
         let info = v.info();
+        let fmi = fmi(v);
         let index = k + 1;
-        let causality = match info.causality {
+        let causality = match fmi.causality {
             Causality::Parameter => "parameter",
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
         };
-        let variability = match info.variability {
+        let variability = match fmi.variability {
             Variability::Fixed => "fixed",
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
             Variability::Discrete => "discrete",
         };
-        let initial = match info.causality {
+        let initial = match fmi.causality {
             Causality::Parameter => " initial=\"exact\"",
             Causality::CalculatedParameter | Causality::Output => " initial=\"calculated\"",
             Causality::Input => "",
         };
-        match info.causality {
+        match fmi.causality {
             Causality::Output => {
                 outputs.push(index);
                 initial_unknowns.push(index);
@@ -195,12 +182,12 @@ pub fn model_description(scene: &Scene, scene_text: &str) -> Result<String, Stri
             "    <!-- index {index} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" \
              causality=\"{causality}\" variability=\"{variability}\"{initial}>",
             escape(info.name),
-            info.value_reference,
+            fmi.value_reference,
             escape(info.description)
         )
         .unwrap();
-        let start = match info.causality {
-            Causality::Parameter | Causality::Input => scene_value(scene, v),
+        let start = match fmi.causality {
+            Causality::Parameter | Causality::Input => scene.value(v),
             _ => None,
         };
         let mut attributes = String::new();
@@ -228,12 +215,7 @@ pub fn model_description(scene: &Scene, scene_text: &str) -> Result<String, Stri
             Some(Value::String(x)) => write!(attributes, " start=\"{}\"", escape(&x)).unwrap(),
             None => {}
         }
-        let element = match info.kind {
-            Kind::Real => "Real",
-            Kind::Integer => "Integer",
-            Kind::Boolean => "Boolean",
-            Kind::String => "String",
-        };
+        let element = type_name(info.kind);
         writeln!(xml, "      <{element}{attributes}/>\n    </ScalarVariable>").unwrap();
     }
     xml.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");

@@ -9,9 +9,9 @@
 
 use super::state_machine::State;
 use crate::core::math::Real;
+use crate::fmi::variables::TABLE_DIGEST;
 use crate::observables::Observables;
 use crate::output::vtk::VtkSeries;
-use crate::scene::variables::TABLE_DIGEST;
 use crate::scene::Scene;
 use crate::simulation::RunState;
 use sha2::{Digest, Sha256};

@@ -6,7 +6,6 @@ pub mod wetting;
 
 use crate::core::math::{Real, Vector, DIM};
 use crate::core::points::{PointCloud, DISPERSED};
-use crate::scene::variables::Variable;
 use crate::simulation::Simulation;
 
 /// Kernel radius of the phase contours, in δr (observables::contour: about
@@ -144,53 +143,6 @@ impl Observables {
         }
         o
     }
-
-    /// The value of output `variable`; None for a variable that is not an
-    /// output or that this build does not measure.
-    pub fn value(&self, variable: Variable) -> Option<Real> {
-        use Variable as V;
-        Some(match variable {
-            V::Fluid2CentroidX => self.centroid[0],
-            V::Fluid2CentroidY => self.centroid[1],
-            V::Fluid2VelocityX => self.velocity[0],
-            V::Fluid2VelocityY => self.velocity[1],
-            V::Fluid2Area => self.area,
-            V::Fluid2Width => self.width,
-            V::Fluid2Height => self.height,
-            V::Fluid2Mode4 => self.mode4,
-            V::Fluid2Circularity => self.circularity,
-            V::Fluid2PressureJump if !self.pressure_jump.is_nan() => self.pressure_jump,
-            V::Fluid1Area => self.continuous_area,
-            V::Fluid2WettedLength => self.wetted_length,
-            V::Fluid2ContactAngleLeft => self.contact_angle[0],
-            V::Fluid2ContactAngleRight => self.contact_angle[1],
-            V::KineticEnergy => self.kinetic_energy,
-            V::MaxSpeed => self.max_speed,
-            V::SolverSteps => self.steps as Real,
-            V::SolverPoints => self.points as Real,
-            V::SolverPpeIterations => self.ppe_iterations as Real,
-            V::SolverDt => self.dt,
-            _ => return None,
-        })
-    }
-
-    /// The value of the output called `name`.
-    pub fn get(&self, name: &str) -> Option<Real> {
-        self.value(Variable::by_name(name)?)
-    }
-}
-
-/// The names of the outputs [`Observables::value`] measures, in table order.
-pub fn measured_names() -> Vec<&'static str> {
-    let o = Observables {
-        pressure_jump: 0.0,
-        ..Observables::default()
-    };
-    Variable::ALL
-        .iter()
-        .filter(|v| o.value(**v).is_some())
-        .map(|v| v.name())
-        .collect()
 }
 
 /// Mean pressure of fluid 2 minus that of fluid 1, each over the points that

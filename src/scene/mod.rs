@@ -2,6 +2,7 @@
 //! read from TOML files. Unknown keys are refused; every value is checked,
 //! and an error names the field and what is wrong with it.
 
+pub mod error;
 pub mod variables;
 
 use crate::core::domain::Domain;
@@ -10,38 +11,11 @@ use crate::core::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
 use crate::physics::settings::Seeding;
 use crate::physics::settings::{Numerics, Physics};
 use crate::physics::walls::{Polyline, WallCondition, Walls};
+use crate::scene::error::{error, quoted, SceneError};
+use crate::scene::variables::{output_variables, Effects, Kind, Range, Role, Value, Variable};
 use crate::simulation::Simulation;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 use std::path::Path;
-
-/// A scene that cannot be used, with the field at fault.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneError {
-    /// Dotted path of the offending field (empty when the file does not parse at all).
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.field.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, "{}: {}", self.field, self.message)
-        }
-    }
-}
-
-impl std::error::Error for SceneError {}
-
-fn error(field: impl Into<String>, message: impl Into<String>) -> SceneError {
-    SceneError {
-        field: field.into(),
-        message: message.into(),
-    }
-}
 
 /// The box.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -300,18 +274,6 @@ fn polygon_contains(points: &[[Real; DIM]], x: &Vector) -> bool {
         }
     }
     inside
-}
-
-/// Which physical effects a scene has.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Effects {
-    /// Surface tension at the fluid–fluid interface.
-    #[serde(default)]
-    pub surface_tension: bool,
-    /// Dynamic contact angle at the triple line.
-    #[serde(default)]
-    pub contact_angle: bool,
 }
 
 /// Numerical settings a scene may override (the rest keep their defaults).
@@ -641,10 +603,10 @@ impl Scene {
         )
     }
 
-    /// Sets a parameter or input by its FMI name (e.g. `fluid2.density`,
-    /// `numerics.particle_spacing`, `gravity_y`) from its text form, then
-    /// re-checks the scene. The names are those of the variable table. A value
-    /// that is refused leaves the scene as it was.
+    /// Sets a parameter or input by its name in the variable table (e.g.
+    /// `fluid2.density`, `numerics.particle_spacing`, `gravity_y`) from its
+    /// text form, then re-checks the scene. A value that is refused leaves
+    /// the scene as it was.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), SceneError> {
         self.set_all([(name, value)])
     }
@@ -660,17 +622,16 @@ impl Scene {
         let before = self.clone();
         let apply = || {
             for (name, value) in values {
-                let variable =
-                    crate::scene::variables::Variable::by_name(name).ok_or_else(|| {
-                        let field = if name.trim().is_empty() {
-                            "parameter name"
-                        } else {
-                            name
-                        };
-                        error(field, format!("no such parameter '{}'", quoted(name)))
-                    })?;
+                let variable = Variable::by_name(name).ok_or_else(|| {
+                    let field = if name.trim().is_empty() {
+                        "parameter name"
+                    } else {
+                        name
+                    };
+                    error(field, format!("no such parameter '{}'", quoted(name)))
+                })?;
                 let value = variable.parse(value)?;
-                crate::scene::variables::set_scene_value(self, variable, value)?;
+                self.set_value(variable, value)?;
             }
             self.validate()
         };
@@ -683,43 +644,35 @@ impl Scene {
 
     /// A fresh run of this scene at t = 0, after checking every value.
     pub fn try_build(&self) -> Result<Simulation, SceneError> {
-        crate::scene::variables::check_bounds(self)?;
         self.validate()?;
         Ok(self.build())
     }
 
-    /// Checks every value; the first problem found is returned.
+    /// Checks every Real and Integer parameter and input against its
+    /// [`Variable::range`], the table's bounds: those of an effect switched
+    /// off too (it may be switched on again). A scene without an effect
+    /// reads that effect's defaults, which are within bounds.
+    pub fn check_bounds(&self) -> Result<(), SceneError> {
+        for &variable in Variable::ALL {
+            if !variable.info().role.is_set() {
+                continue;
+            }
+            if let Some(value) = self.value(variable).and_then(|v| v.real()) {
+                variable.check(value)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks every value: the variables against the table's bounds
+    /// ([`Scene::check_bounds`]), then the rules that bind several fields
+    /// or fields the table does not hold (the domain, the walls, the
+    /// regions, the spacing against them, the angles' order, the tables
+    /// an effect needs); the first problem found is returned.
     pub fn validate(&self) -> Result<(), SceneError> {
-        let positive = |field: &str, v: Real| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(error(
-                    field,
-                    format!("must be a positive number, got {}", Shown(v)),
-                ))
-            }
-        };
-        let non_negative = |field: &str, v: Real| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(error(
-                    field,
-                    format!("must be zero or positive, got {}", Shown(v)),
-                ))
-            }
-        };
-        let fraction = |field: &str, v: Real| {
-            if (0.0..=1.0).contains(&v) {
-                Ok(())
-            } else {
-                Err(error(
-                    field,
-                    format!("must lie in [0, 1], got {}", Shown(v)),
-                ))
-            }
-        };
+        self.check_bounds()?;
+        let positive =
+            |field: &str, v: Real, unit: Option<&str>| Range::POSITIVE.check(field, v, unit);
         let finite = |field: &str, v: &[Real]| {
             if v.iter().all(|c| c.is_finite()) {
                 Ok(())
@@ -743,49 +696,14 @@ impl Scene {
                 ));
             }
         }
-        positive("fluid1.density", self.fluid1.density)?;
-        non_negative("fluid1.viscosity", self.fluid1.viscosity)?;
-        positive("fluid2.density", self.fluid2.density)?;
-        non_negative("fluid2.viscosity", self.fluid2.viscosity)?;
-        finite("gravity", &self.gravity)?;
-        finite("body_acceleration", &self.body_acceleration)?;
         let numerics = self.numerics();
-        positive("numerics.particle_spacing", numerics.particle_spacing)?;
-        if !(numerics.support_factor >= 1.5 && numerics.support_factor <= 6.0) {
-            return Err(error(
-                "numerics.support_factor",
-                format!(
-                    "must lie in [1.5, 6], got {}",
-                    Shown(numerics.support_factor)
-                ),
-            ));
-        }
-        if !(numerics.ppe_tolerance > 0.0 && numerics.ppe_tolerance < 1.0) {
-            return Err(error(
-                "numerics.ppe_tolerance",
-                format!("must lie in (0, 1), got {}", Shown(numerics.ppe_tolerance)),
-            ));
-        }
-        if !(numerics.cfl > 0.0 && numerics.cfl <= 1.0) {
-            return Err(error(
-                "numerics.cfl",
-                format!("must lie in (0, 1], got {}", Shown(numerics.cfl)),
-            ));
-        }
-        positive("numerics.viscous_number", numerics.viscous_number)?;
-        if numerics.max_time_step.is_nan() || numerics.max_time_step <= 0.0 {
-            return Err(error(
-                "numerics.max_time_step",
-                format!("must be positive, got {}", Shown(numerics.max_time_step)),
-            ));
-        }
-        fraction("numerics.shifting", numerics.shifting)?;
-        fraction("numerics.volume_correction", numerics.volume_correction)?;
-        if numerics.ppe_max_iterations == 0 {
-            return Err(error("numerics.ppe_max_iterations", "must be at least 1"));
-        }
-        positive("experiment.stop_time", self.experiment.stop_time)?;
-        positive("experiment.output_step", self.experiment.output_step)?;
+        positive("numerics.viscous_number", numerics.viscous_number, None)?;
+        positive("experiment.stop_time", self.experiment.stop_time, Some("s"))?;
+        positive(
+            "experiment.output_step",
+            self.experiment.output_step,
+            Some("s"),
+        )?;
         let extent = self.domain().extent();
         let spacing = numerics.particle_spacing;
         if (0..DIM).any(|a| extent[a] < 2.0 * spacing) {
@@ -839,7 +757,7 @@ impl Scene {
             }
             if let Some(c) = &r.circle {
                 finite(&format!("{field}.circle.center"), &c.center)?;
-                positive(&format!("{field}.circle.radius"), c.radius)?;
+                positive(&format!("{field}.circle.radius"), c.radius, Some("m"))?;
                 if let Some([n, amplitude]) = c.mode {
                     if !(n >= 2.0 && n.fract() == 0.0 && amplitude.abs() < 0.5) {
                         return Err(error(
@@ -942,9 +860,9 @@ impl Scene {
                 ),
             ));
         }
-        let outputs: Vec<&str> = crate::scene::variables::Variable::ALL
+        let outputs: Vec<&str> = Variable::ALL
             .iter()
-            .filter(|v| v.info().causality == crate::scene::variables::Causality::Output)
+            .filter(|v| v.info().role == Role::Output)
             .map(|v| v.name())
             .collect();
         if let Some(bad) = self
@@ -958,17 +876,11 @@ impl Scene {
                 format!("unknown observable '{bad}'; known: {}", outputs.join(", ")),
             ));
         }
-        non_negative("output.vtk_interval", self.output.vtk_interval)?;
-        if self.effects.surface_tension {
-            match &self.surface_tension {
-                None => {
-                    return Err(error(
-                        "surface_tension",
-                        "the scene has effects.surface_tension but no [surface_tension] table with sigma",
-                    ))
-                }
-                Some(st) => non_negative("sigma", st.sigma)?,
-            }
+        if let (true, None) = (self.effects.surface_tension, &self.surface_tension) {
+            return Err(error(
+                "surface_tension",
+                "the scene has effects.surface_tension but no [surface_tension] table with sigma",
+            ));
         }
         if let (true, None) = (self.effects.contact_angle, &self.contact_angle) {
             return Err(error(
@@ -976,20 +888,9 @@ impl Scene {
                 "the scene has effects.contact_angle but no [contact_angle] table",
             ));
         }
-        // The angles are checked with the effect switched off too: a master
-        // reads contact_angle.static from them.
+        // The angles' order is checked with the effect switched off too:
+        // contact_angle.static is read from them.
         if let Some(ca) = &self.contact_angle {
-            for (field, angle) in [
-                ("contact_angle.advancing", ca.advancing),
-                ("contact_angle.receding", ca.receding),
-            ] {
-                if !(0.0..=180.0).contains(&angle) {
-                    return Err(error(
-                        field,
-                        format!("must lie in [0, 180] degrees, got {}", Shown(angle)),
-                    ));
-                }
-            }
             if ca.advancing < ca.receding {
                 return Err(error(
                     "contact_angle.advancing",
@@ -1000,7 +901,6 @@ impl Scene {
                     ),
                 ));
             }
-            positive("contact_angle.velocity_scale", ca.velocity_scale)?;
             if self.effects.contact_angle
                 && self.surface_tension.as_ref().is_none_or(|s| s.sigma <= 0.0)
             {
@@ -1015,17 +915,212 @@ impl Scene {
     }
 }
 
-/// A value quoted in a message: in full up to 60 characters, else its
-/// start and its length.
-pub fn quoted(text: &str) -> String {
-    const SHOWN: usize = 60;
-    let count = text.chars().count();
-    if count <= SHOWN {
-        text.to_string()
-    } else {
-        let start: String = text.chars().take(SHOWN - 20).collect();
-        format!("{start}… ({count} characters)")
+/// How the scene's fields map onto the variable table: the value each
+/// parameter, calculated value and input has, and setting one.
+impl Scene {
+    /// The value this scene gives a parameter, calculated value or input
+    /// (None for outputs).
+    pub fn value(&self, variable: Variable) -> Option<Value> {
+        use Variable as V;
+        let numerics = self.numerics();
+        let angles = self.contact_angle.as_ref();
+        Some(match variable {
+            V::Fluid1Density => Value::Real(self.fluid1.density),
+            V::Fluid1Viscosity => Value::Real(self.fluid1.viscosity),
+            V::Fluid2Density => Value::Real(self.fluid2.density),
+            V::Fluid2Viscosity => Value::Real(self.fluid2.viscosity),
+            V::GravityX => Value::Real(self.gravity[0]),
+            V::GravityY => Value::Real(self.gravity[1]),
+            V::AccelerationX => Value::Real(self.body_acceleration[0]),
+            V::AccelerationY => Value::Real(self.body_acceleration[1]),
+            V::EffectsSurfaceTension => Value::Boolean(self.effects.surface_tension),
+            V::Sigma => Value::Real(self.surface_tension.as_ref().map_or(0.0, |s| s.sigma)),
+            V::SurfaceTensionModel => keyword(
+                &self
+                    .surface_tension
+                    .as_ref()
+                    .map(|s| s.model)
+                    .unwrap_or_default(),
+            ),
+            V::SurfaceTensionInitialGuess => keyword(
+                &self
+                    .surface_tension
+                    .as_ref()
+                    .map(|s| s.initial_guess)
+                    .unwrap_or_default(),
+            ),
+            V::EffectsContactAngle => Value::Boolean(self.effects.contact_angle),
+            V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
+            V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
+            V::ContactAngleStatic => Value::Real(angles.map_or(90.0, |a| {
+                crate::physics::contact_angle::static_angle(
+                    a.advancing.to_radians(),
+                    a.receding.to_radians(),
+                )
+                .to_degrees()
+            })),
+            V::ContactAngleVelocityScale => Value::Real(angles.map_or(1.0, |a| a.velocity_scale)),
+            V::NumericsParticleSpacing => Value::Real(numerics.particle_spacing),
+            V::NumericsSupportFactor => Value::Real(numerics.support_factor),
+            V::NumericsPpeTolerance => Value::Real(numerics.ppe_tolerance),
+            V::NumericsPpeMaxIterations => Value::Integer(numerics.ppe_max_iterations as i64),
+            V::NumericsCfl => Value::Real(numerics.cfl),
+            V::NumericsMaxTimeStep => Value::Real(numerics.max_time_step),
+            V::NumericsShifting => Value::Real(numerics.shifting),
+            V::NumericsVolumeCorrection => Value::Real(numerics.volume_correction),
+            V::NumericsViscosity => keyword(&numerics.viscosity),
+            V::NumericsLaplacian => keyword(&numerics.laplacian),
+            V::NumericsThreads => Value::Integer(numerics.threads as i64),
+            V::NumericsMaxPoints => Value::Integer(numerics.max_points as i64),
+            V::NumericsMaxInternalSteps => Value::Integer(numerics.max_internal_steps as i64),
+            V::NumericsSeeding => keyword(&numerics.seeding),
+            V::NumericsViscousStress => keyword(&numerics.viscous_stress),
+            V::OutputVtkDir => Value::String(self.output.vtk_dir.clone()),
+            V::OutputVtkInterval => Value::Real(self.output.vtk_interval),
+            output_variables!() => return None,
+        })
     }
+
+    /// Sets a parameter or input. Only the kind of value is checked here (and
+    /// that a count is not negative); the ranges are checked by
+    /// [`Scene::validate`] when the run is built, so that parameters may be
+    /// set in any order.
+    pub fn set_value(&mut self, variable: Variable, value: Value) -> Result<(), SceneError> {
+        use Variable as V;
+        let info = variable.info();
+        if !info.role.is_set() {
+            return Err(error(
+                info.name,
+                match info.role {
+                    Role::Calculated => "is calculated from other parameters and cannot be set",
+                    _ => "is measured from the run and cannot be set",
+                },
+            ));
+        }
+        let real = || value.real().ok_or_else(|| type_error(variable, &value));
+        let count = || -> Result<usize, SceneError> {
+            match value {
+                Value::Integer(v) if v >= 0 => Ok(v as usize),
+                Value::Integer(v) => Err(variable
+                    .check(v as Real)
+                    .expect_err("build.rs gives every Integer parameter a min of 0 or more")),
+                _ => Err(type_error(variable, &value)),
+            }
+        };
+        let boolean = || match value {
+            Value::Boolean(b) => Ok(b),
+            _ => Err(type_error(variable, &value)),
+        };
+        let text = || match &value {
+            Value::String(s) => Ok(s.trim().to_string()),
+            _ => Err(type_error(variable, &value)),
+        };
+        match variable {
+            V::Fluid1Density => self.fluid1.density = real()?,
+            V::Fluid1Viscosity => self.fluid1.viscosity = real()?,
+            V::Fluid2Density => self.fluid2.density = real()?,
+            V::Fluid2Viscosity => self.fluid2.viscosity = real()?,
+            V::GravityX => self.gravity[0] = real()?,
+            V::GravityY => self.gravity[1] = real()?,
+            V::AccelerationX => self.body_acceleration[0] = real()?,
+            V::AccelerationY => self.body_acceleration[1] = real()?,
+            V::EffectsSurfaceTension => self.effects.surface_tension = boolean()?,
+            V::Sigma => self.surface_tension_spec().sigma = real()?,
+            V::SurfaceTensionModel => {
+                self.surface_tension_spec().model = from_keyword(info.name, &text()?)?
+            }
+            V::SurfaceTensionInitialGuess => {
+                self.surface_tension_spec().initial_guess = from_keyword(info.name, &text()?)?
+            }
+            V::EffectsContactAngle => self.effects.contact_angle = boolean()?,
+            V::ContactAngleAdvancing => self.contact_angle_spec().advancing = real()?,
+            V::ContactAngleReceding => self.contact_angle_spec().receding = real()?,
+            V::ContactAngleVelocityScale => self.contact_angle_spec().velocity_scale = real()?,
+            V::NumericsParticleSpacing => self.numerics.particle_spacing = Some(real()?),
+            V::NumericsSupportFactor => self.numerics.support_factor = Some(real()?),
+            V::NumericsPpeTolerance => self.numerics.ppe_tolerance = Some(real()?),
+            V::NumericsPpeMaxIterations => self.numerics.ppe_max_iterations = Some(count()?),
+            V::NumericsCfl => self.numerics.cfl = Some(real()?),
+            V::NumericsMaxTimeStep => self.numerics.max_time_step = Some(real()?),
+            V::NumericsShifting => self.numerics.shifting = Some(real()?),
+            V::NumericsVolumeCorrection => self.numerics.volume_correction = Some(real()?),
+            V::NumericsViscosity => {
+                self.numerics.viscosity = Some(from_keyword(info.name, &text()?)?)
+            }
+            V::NumericsLaplacian => {
+                self.numerics.laplacian = Some(from_keyword(info.name, &text()?)?)
+            }
+            V::NumericsThreads => self.numerics.threads = Some(count()?),
+            V::NumericsMaxPoints => self.numerics.max_points = Some(count()?),
+            V::NumericsMaxInternalSteps => self.numerics.max_internal_steps = Some(count()?),
+            V::NumericsSeeding => self.numerics.seeding = Some(from_keyword(info.name, &text()?)?),
+            V::NumericsViscousStress => {
+                self.numerics.viscous_stress = Some(from_keyword(info.name, &text()?)?)
+            }
+            V::OutputVtkDir => self.output.vtk_dir = text()?,
+            V::OutputVtkInterval => self.output.vtk_interval = real()?,
+            V::ContactAngleStatic | output_variables!() => {
+                unreachable!("role checked above")
+            }
+        }
+        Ok(())
+    }
+
+    /// The surface tension table, made with σ = 0 and the default model if
+    /// the scene has none.
+    fn surface_tension_spec(&mut self) -> &mut SurfaceTensionSpec {
+        self.surface_tension.get_or_insert(SurfaceTensionSpec {
+            sigma: 0.0,
+            model: Default::default(),
+            initial_guess: Default::default(),
+        })
+    }
+
+    /// The contact angle table, made with the defaults [`Scene::value`]
+    /// reads if the scene has none.
+    fn contact_angle_spec(&mut self) -> &mut ContactAngleSpec {
+        self.contact_angle.get_or_insert(ContactAngleSpec {
+            advancing: 90.0,
+            receding: 90.0,
+            velocity_scale: 1.0,
+            model: Default::default(),
+        })
+    }
+}
+
+/// A setting's keyword, as the scene file spells it (its serde name).
+fn keyword<T: serde::Serialize>(setting: &T) -> Value {
+    match toml::Value::try_from(setting) {
+        Ok(toml::Value::String(name)) => Value::String(name),
+        other => unreachable!("a setting's keyword is a string, got {other:?}"),
+    }
+}
+
+/// A setting named by its keyword, read as the scene file reads it.
+fn from_keyword<T: serde::de::DeserializeOwned>(field: &str, text: &str) -> Result<T, SceneError> {
+    use serde::de::IntoDeserializer;
+    T::deserialize(text.into_deserializer()).map_err(|e: serde::de::value::Error| {
+        // serde says "unknown variant `x`, expected `a` or `b`": keep what it expects.
+        let e = e.to_string();
+        let expected = e
+            .split_once(", expected ")
+            .map_or(e.as_str(), |(_, tail)| tail);
+        error(
+            field,
+            format!(
+                "'{}' is not one of its keywords; expected {expected}",
+                quoted(text)
+            ),
+        )
+    })
+}
+
+fn type_error(variable: Variable, value: &Value) -> SceneError {
+    let kind: Kind = variable.info().kind;
+    error(
+        variable.name(),
+        format!("is of type {kind:?}, cannot take {value:?}"),
+    )
 }
 
 /// The parser's message with each `quoted` value as [`quoted`] and
@@ -1223,5 +1318,68 @@ particle_spacing = {spacing}
         let bad = text.replace("mode = [4.0, 0.05]", "mode = [2.5, 0.05]");
         let e = Scene::from_toml(&bad).unwrap_err().to_string();
         assert!(e.contains("circle.mode") && e.contains("2.5"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod variable_tests {
+    use super::*;
+
+    #[test]
+    fn every_parameter_round_trips_through_a_scene() {
+        let mut scene = Scene::from_file(std::path::Path::new("cases/falling_blob.toml")).unwrap();
+        for &v in Variable::ALL {
+            if !v.info().role.is_set() {
+                continue;
+            }
+            let value = scene.value(v).unwrap();
+            scene.set_value(v, value.clone()).unwrap();
+            assert_eq!(scene.value(v).unwrap(), value, "{}", v.name());
+        }
+    }
+
+    /// Each string parameter reads back the keyword it was set to (the scene
+    /// file's spelling), and refuses an unknown one naming the variable and
+    /// the value; the scene keeps what it had.
+    #[test]
+    fn string_parameters_take_their_keywords() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/cases/static_droplet.toml"
+        ))
+        .unwrap();
+        let mut scene = Scene::from_toml(&text).unwrap();
+        for (variable, keywords) in [
+            (Variable::SurfaceTensionModel, &["csf", "jump"][..]),
+            (
+                Variable::SurfaceTensionInitialGuess,
+                &["young_laplace", "printed", "none"],
+            ),
+            (Variable::NumericsViscosity, &["explicit", "implicit"]),
+            (Variable::NumericsLaplacian, &["corrected", "ldd"]),
+            (Variable::NumericsSeeding, &["lattice", "conforming"]),
+            (Variable::NumericsViscousStress, &["full", "laplacian"]),
+        ] {
+            for keyword in keywords {
+                scene
+                    .set_value(variable, Value::String(format!(" {keyword} ")))
+                    .unwrap();
+                assert_eq!(
+                    scene.value(variable),
+                    Some(Value::String(keyword.to_string())),
+                    "{}",
+                    variable.name()
+                );
+            }
+            let e = scene
+                .set_value(variable, Value::String("hexagonal".into()))
+                .expect_err("an unknown keyword passed");
+            assert_eq!(e.field, variable.name());
+            assert!(e.message.contains("hexagonal"), "{}", e.message);
+            assert_eq!(
+                scene.value(variable),
+                Some(Value::String(keywords.last().unwrap().to_string()))
+            );
+        }
     }
 }
