@@ -32,6 +32,8 @@ struct Row {
     unit: Option<String>,
     min: Option<toml::Value>,
     max: Option<toml::Value>,
+    min_open: Option<bool>,
+    max_open: Option<bool>,
     effect: Option<String>,
     description: String,
 }
@@ -131,12 +133,16 @@ fn main() {
                 )),
             }
         }
+        let (min_open, max_open) = (row.min_open.unwrap_or(false), row.max_open.unwrap_or(false));
+        if (min_open && row.min.is_none()) || (max_open && row.max.is_none()) {
+            fail(format!("{}: an open end needs its bound", row.name));
+        }
         if row.description.trim().is_empty() {
             fail(format!("{}: description must not be empty", row.name));
         }
         writeln!(
             rows,
-            "    VariableInfo {{ name: {:?}, kind: Kind::{kind}, role: Role::{role}, unit: {}, min: {}, max: {}, effect: {effect}, description: {:?} }},",
+            "    VariableInfo {{ name: {:?}, kind: Kind::{kind}, role: Role::{role}, unit: {}, min: {}, max: {}, min_open: {min_open}, max_open: {max_open}, effect: {effect}, description: {:?} }},",
             row.name,
             match &row.unit { Some(u) => format!("Some({u:?})"), None => "None".into() },
             bound(row, &row.min, "min"),

@@ -87,10 +87,14 @@ pub struct VariableInfo {
     pub role: Role,
     /// SI unit, if any.
     pub unit: Option<&'static str>,
-    /// Smallest allowed value (inclusive unless [`Variable::range`] opens it).
+    /// Smallest allowed value, itself allowed unless `min_open`.
     pub min: Option<Real>,
-    /// Largest allowed value (inclusive unless [`Variable::range`] opens it).
+    /// Largest allowed value, itself allowed unless `max_open`.
     pub max: Option<Real>,
+    /// Whether `min` itself is refused (a density or a spacing of 0).
+    pub min_open: bool,
+    /// Whether `max` itself is refused (a relative tolerance of 1).
+    pub max_open: bool,
     /// The effect the variable belongs to (None: every scene has it).
     pub effect: Option<Effect>,
     /// What it is, in physical terms.
@@ -98,25 +102,6 @@ pub struct VariableInfo {
 }
 
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
-
-/// Variables whose table minimum is itself refused: a density, a spacing, a
-/// speed scale, a tolerance, a Courant number or a time step of 0 means
-/// nothing. The table's bounds are inclusive, as the bounds published from
-/// it are; the table's text is hashed into every packaged scene, so the open
-/// ends are kept here rather than in it.
-const OPEN_AT_MIN: &[Variable] = &[
-    Variable::Fluid1Density,
-    Variable::Fluid2Density,
-    Variable::ContactAngleVelocityScale,
-    Variable::NumericsParticleSpacing,
-    Variable::NumericsPpeTolerance,
-    Variable::NumericsCfl,
-    Variable::NumericsMaxTimeStep,
-];
-
-/// Variables whose table maximum is itself refused: a relative tolerance of 1
-/// stops the solve before it starts.
-const OPEN_AT_MAX: &[Variable] = &[Variable::NumericsPpeTolerance];
 
 impl Variable {
     /// Its row of the table.
@@ -135,14 +120,15 @@ impl Variable {
     }
 
     /// The numbers a Real or Integer variable accepts: the table's bounds
-    /// (none: every finite number), open where the bound itself means nothing.
+    /// (none: every finite number), open where the table says the bound itself
+    /// means nothing.
     pub fn range(self) -> Range {
         let info = self.info();
         Range {
             low: info.min.unwrap_or(Real::NEG_INFINITY),
             high: info.max.unwrap_or(Real::INFINITY),
-            open_low: OPEN_AT_MIN.contains(&self),
-            open_high: OPEN_AT_MAX.contains(&self),
+            open_low: info.min_open,
+            open_high: info.max_open,
         }
     }
 
@@ -271,11 +257,23 @@ impl Range {
             format!(
                 "{} is not allowed: it must be a finite number in {}{}, {}{}{}",
                 Shown(value),
-                if self.open_low { "(" } else { "[" },
+                // A finite number never reaches an infinite end.
+                if self.open_low || self.low.is_infinite() {
+                    "("
+                } else {
+                    "["
+                },
                 Shown(self.low),
                 Shown(self.high),
-                if self.open_high { ")" } else { "]" },
-                unit.map(|u| format!(" {u}")).unwrap_or_default()
+                if self.open_high || self.high.is_infinite() {
+                    ")"
+                } else {
+                    "]"
+                },
+                // "1" is the table's unit of a ratio: nothing to print.
+                unit.filter(|u| *u != "1")
+                    .map(|u| format!(" {u}"))
+                    .unwrap_or_default()
             ),
         ))
     }
@@ -332,7 +330,7 @@ mod tests {
         let e = Variable::NumericsParticleSpacing.check(-0.01).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "numerics.particle_spacing: -0.01 is not allowed: it must be a finite number in (0, inf] m"
+            "numerics.particle_spacing: -0.01 is not allowed: it must be a finite number in (0, inf) m"
         );
     }
 }
