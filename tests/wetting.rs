@@ -255,7 +255,7 @@ fn lines_draw_back_to_a_smaller_and_to_the_non_wetting_angle() {
 fn the_square_settles_on_the_cap_of_each_angle() {
     for degrees in [30.0, 60.0, 90.0, 120.0, 150.0] {
         let mut simulation = sessile(None, Some(degrees), 0.2);
-        simulation.numerics.viscosity = mpldd::physics::settings::ViscosityScheme::Implicit;
+        simulation.set_viscosity_scheme(mpldd::physics::settings::ViscosityScheme::Implicit);
         let area = seeded_area(&simulation);
         let o = run_to(&mut simulation, 20.0);
         let (height, length) = cap_shape(degrees, area);

@@ -14,42 +14,14 @@
 //! same triple line continues the interface at 90° (a neutral wall). Points
 //! near a contact point slip on the wall ([`TripleLine::let_slip`]).
 use crate::core::math::{Real, Vector};
-use crate::core::neighbours::Neighbours;
-use crate::core::operators::Operators;
 use crate::core::points::PointCloud;
-use crate::physics::interface::{phase_of, InterfaceGeometry};
+use crate::physics::curvature::{fit_circle, Mirror};
+use crate::physics::frame::Geometry;
+use crate::physics::interface::phase_of;
 use crate::physics::settings::{ContactAngle, ContactAngleModel};
-use crate::physics::surface_tension::Mirror;
 use crate::physics::walls::{boundary_of, BoundaryPoint, NO_PARENT};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
-
-/// Radius factor r(θ) = (sin³θ / (2 − 3cosθ + cos³θ))^(1/3) of a spherical cap
-/// of contact angle θ (Eq. 11, with the printed denominator's typo corrected to
-/// the cap volume, Tadmor 2004). Infinite at θ = 0, zero at θ = π.
-pub fn cap_radius_factor(theta: Real) -> Real {
-    let c = theta.cos();
-    let denominator = 2.0 - 3.0 * c + c * c * c;
-    if denominator <= 0.0 {
-        return Real::INFINITY;
-    }
-    (theta.sin().max(0.0).powi(3) / denominator).cbrt()
-}
-
-/// Static contact angle θ_s = acos((r_A cosθ_mda + r_R cosθ_mdr)/(r_A + r_R))
-/// (Eq. 12), radians, from the most stable advancing and receding angles
-/// (radians, in [0, π]). Equal angles give that angle; an angle of 0 dominates.
-pub fn static_angle(advancing: Real, receding: Real) -> Real {
-    let (r_a, r_r) = (cap_radius_factor(advancing), cap_radius_factor(receding));
-    let cosine = match (r_a.is_finite(), r_r.is_finite()) {
-        (false, false) => return 0.0,
-        (false, true) => advancing.cos(),
-        (true, false) => receding.cos(),
-        (true, true) if r_a + r_r == 0.0 => return std::f64::consts::PI,
-        (true, true) => (r_a * advancing.cos() + r_r * receding.cos()) / (r_a + r_r),
-    };
-    cosine.clamp(-1.0, 1.0).acos()
-}
 
 /// Dynamic angle θ_d = θ_s + Δθ (Eq. 13–14), rad, at a contact line moving
 /// at `advance_speed` (m/s, positive where fluid 2 advances over the wall).
@@ -301,21 +273,17 @@ fn nearest_wall(boundary: &[BoundaryPoint], i: usize) -> Option<&BoundaryPoint> 
 impl TripleLine {
     /// Finds the triple line and its angles for the current interface at
     /// `time`; with the model, the line's ends in `lines` follow it.
-    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
         model: Option<&ContactAngle>,
         lines: &mut ContactLines,
         time: Real,
         filter_time: Real,
-        geometry: &InterfaceGeometry,
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &PointCloud,
-        boundary: &[BoundaryPoint],
-        spacing: Real,
-        radius: Real,
+        step: &Geometry,
     ) {
+        let (geometry, neighbours) = (step.interface, step.neighbours);
+        let (cloud, boundary) = (step.points, step.boundary);
+        let (spacing, radius) = (step.spacing, step.radius);
         self.points.clear();
         if boundary.is_empty() || geometry.interface_points == 0 {
             return;
@@ -348,16 +316,7 @@ impl TripleLine {
                 // the interface within its support: the direction of a chord
                 // above the wall, not the interface's at the wall, and it
                 // differs between points a row apart on the same cap.)
-                let circle = crate::physics::surface_tension::fit_circle(
-                    geometry,
-                    operators,
-                    neighbours,
-                    n,
-                    radius,
-                    i,
-                    cloud.position[i],
-                    &[],
-                )?;
+                let circle = fit_circle(step, i, &[])?;
                 let (hit, normal) = circle.meets_line(wall.foot - cloud.position[i], n_wall)?;
                 // −n̂ projected on the wall: out of fluid 2, along the wall.
                 let along = -(normal - normal.dot(&n_wall) * n_wall);
@@ -502,26 +461,6 @@ mod tests {
             "{:?}",
             m.normal
         );
-    }
-
-    #[test]
-    fn equal_angles_give_that_angle() {
-        for degrees in [0.0, 1.0, 30.0, 60.0, 90.0, 120.0, 150.0, 179.0, 180.0] {
-            let theta = Real::to_radians(degrees);
-            let s = static_angle(theta, theta);
-            assert!((s - theta).abs() < 1e-9, "{degrees}: {}", s.to_degrees());
-        }
-    }
-
-    #[test]
-    fn hysteresis_lies_between_and_leans_to_the_smaller_angle() {
-        let (a, r) = (Real::to_radians(100.0), Real::to_radians(60.0));
-        let s = static_angle(a, r);
-        assert!(s > r && s < a);
-        // The smaller angle has the larger cap radius factor, so θ_s is below the mean.
-        assert!(s < 0.5 * (a + r), "{}", s.to_degrees());
-        // Cap factor of a half sphere (90°): (1/2)^(1/3).
-        assert!((cap_radius_factor(Real::to_radians(90.0)) - 0.5f64.cbrt()).abs() < 1e-12);
     }
 
     fn triple(contact: Real, advance: Real, speed: Real) -> TriplePoint {

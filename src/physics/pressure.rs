@@ -21,11 +21,12 @@
 
 use crate::core::math::{Matrix, Real, Vector};
 use crate::core::neighbours::Neighbours;
-use crate::core::operators::{renormalisation_tensor, Operators};
+use crate::core::operators::renormalisation_tensor;
 use crate::core::points::{fluid_index, PointCloud, DISPERSED};
 use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::physics::boundary::fill_pressure_offsets;
-use crate::physics::interface::{density_of, phase_of, PairFractions};
+use crate::physics::frame::Frame;
+use crate::physics::interface::{density_of, phase_of};
 use crate::physics::settings::{
     InterfaceMean, Numerics, PressureGuess, SurfaceTension, SurfaceTensionModel,
 };
@@ -37,16 +38,31 @@ use rayon::prelude::*;
 /// level, relative to the mean diagonal of the pressure matrix.
 pub const LEVEL_PULL: Real = 1e-8;
 
-/// Assembles and solves the pressure equation; keeps its storage between steps.
+/// Assembles and solves the pressure equation; keeps its storage between
+/// steps (the matrix buffer is the caller's, shared with the implicit
+/// viscous solve).
 #[derive(Default)]
 pub struct PressureSolver {
-    /// The assembled matrix (a buffer the simulation lends to each solve in turn).
-    pub(crate) matrix: CsrMatrix,
     rhs: Vec<Real>,
     solution: Vec<Real>,
     /// q_b of each boundary point this step (p_b = p_s + q_b), Pa.
     boundary_offset: Vec<Real>,
     solver: BiCgStab,
+}
+
+/// The right-hand side of one pressure solve besides the frame.
+#[derive(Clone, Copy)]
+pub struct Sources<'a> {
+    /// The predicted velocities u* of fluid then boundary points, as the
+    /// divergence sees them, m/s.
+    pub velocity: &'a [Vector],
+    /// g + a, m/s² (the boundary points' Neumann offsets).
+    pub body: Vector,
+    /// Surface tension's terms, in scenes with it.
+    pub surface: Option<SurfaceTerms<'a>>,
+    /// Each fluid's uniform divergence source that keeps its volume, 1/s
+    /// (see [`crate::physics::volume`]).
+    pub volume_source: Option<[Real; 2]>,
 }
 
 /// The pair coefficient φ_ij for 1/ρ.
@@ -56,24 +72,18 @@ fn inverse_density_mean(mean: InterfaceMean, rho_i: Real, rho_j: Real, theta: Re
 }
 
 impl PressureSolver {
-    /// Solves for the new pressure (warm-started from `cloud.pressure`, written back there).
-    /// `velocity` holds the predicted velocities u* of fluid then boundary points
-    /// (as seen by the divergence).
-    #[allow(clippy::too_many_arguments)]
+    /// Solves for the new pressure, warm-started from the frame's, in
+    /// `matrix` (a buffer the caller owns); where it converged,
+    /// [`PressureSolver::store`] writes it to the points.
     pub fn solve(
         &mut self,
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &mut PointCloud,
-        boundary: &[BoundaryPoint],
-        velocity: &[Vector],
-        fraction: &PairFractions,
-        body: Vector,
-        dt: Real,
+        frame: &Frame,
+        matrix: &mut CsrMatrix,
+        sources: &Sources,
         numerics: &Numerics,
-        surface: Option<SurfaceTerms>,
-        volume_source: Option<[Real; 2]>,
     ) -> SolveReport {
+        let (neighbours, cloud, boundary) = (frame.neighbours, frame.points, frame.boundary);
+        let (body, surface) = (sources.body, sources.surface);
         let n = cloud.len();
         if n == 0 {
             return SolveReport {
@@ -83,18 +93,7 @@ impl PressureSolver {
             };
         }
         fill_pressure_offsets(boundary, &cloud.density, &body, &mut self.boundary_offset);
-        self.assemble(
-            operators,
-            neighbours,
-            cloud,
-            boundary,
-            velocity,
-            fraction,
-            dt,
-            numerics.pressure_mean,
-            surface.and_then(|s| s.jump_in_equation()),
-            volume_source,
-        );
+        self.assemble(frame, matrix, sources, numerics.pressure_mean);
         self.solution.clear();
         self.solution.extend_from_slice(&cloud.pressure);
         if let Some(surface) = surface {
@@ -107,10 +106,10 @@ impl PressureSolver {
             .iter()
             .map(|q| q.abs())
             .fold(0.0, Real::max);
-        let scale = self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
+        let scale = matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
             * (p_max + q_max).max(1e-30);
         let report = self.solver.solve(
-            &self.matrix,
+            matrix,
             &self.rhs,
             &mut self.solution,
             numerics.ppe_tolerance,
@@ -121,14 +120,13 @@ impl PressureSolver {
         // Starting from p = 0 (rest), the pull towards the previous pressure is
         // felt at the level ε·p: solve once more, pulling towards the first solution.
         if report.converged && cloud.pressure.iter().all(|&p| p == 0.0) {
-            let mean_diagonal =
-                self.matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
+            let mean_diagonal = matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
             let pull = LEVEL_PULL * mean_diagonal / (1.0 + LEVEL_PULL);
             for i in 0..n {
                 self.rhs[i] += pull * self.solution[i];
             }
             let second = self.solver.solve(
-                &self.matrix,
+                matrix,
                 &self.rhs,
                 &mut self.solution,
                 numerics.ppe_tolerance,
@@ -151,74 +149,72 @@ impl PressureSolver {
             } else {
                 mean - previous_mean
             };
-            cloud
-                .pressure
-                .iter_mut()
-                .zip(&self.solution)
-                .for_each(|(p, s)| *p = s - shift);
+            self.solution.iter_mut().for_each(|s| *s -= shift);
         }
         report
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Writes the pressure of the last converged solve to `pressure`, Pa.
+    pub fn store(&self, pressure: &mut [Real]) {
+        pressure.copy_from_slice(&self.solution);
+    }
+
     fn assemble(
         &mut self,
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &PointCloud,
-        boundary: &[BoundaryPoint],
-        velocity: &[Vector],
-        fraction: &PairFractions,
-        dt: Real,
+        frame: &Frame,
+        matrix: &mut CsrMatrix,
+        sources: &Sources,
         mean: InterfaceMean,
-        jump: Option<&InterfaceTension>,
-        volume_source: Option<[Real; 2]>,
     ) {
+        let (operators, neighbours) = (frame.operators, frame.neighbours);
+        let (cloud, boundary, dt) = (frame.points, frame.boundary, frame.dt);
+        let fraction = &frame.interface.fraction;
+        let (velocity, volume_source) = (sources.velocity, sources.volume_source);
+        let jump = sources.surface.and_then(|s| s.jump_in_equation());
         let n = cloud.len();
         let offsets = &self.boundary_offset;
-        self.matrix
-            .fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
-                let start = neighbours.offsets[i] as usize;
-                let rho_i = cloud.density[i];
-                let scale = operators.laplacian_scale[i];
-                let ui = velocity[i];
-                let divergence = operators
-                    .vector_gradient_at(neighbours, i, |j| velocity[j] - ui)
-                    .trace();
-                // Rows hold −⟨∇·(φ∇p)⟩ so the diagonal is positive.
-                let mut b = -divergence / dt;
-                // The projection then sets ∇·u to the fluid's volume source (volume.rs).
-                if let Some(source) = volume_source {
-                    b += source[fluid_index(cloud.phase[i])] / dt;
+        matrix.fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
+            let start = neighbours.offsets[i] as usize;
+            let rho_i = cloud.density[i];
+            let scale = operators.laplacian_scale[i];
+            let ui = velocity[i];
+            let divergence = operators
+                .vector_gradient_at(neighbours, i, |j| velocity[j] - ui)
+                .trace();
+            // Rows hold −⟨∇·(φ∇p)⟩ so the diagonal is positive.
+            let mut b = -divergence / dt;
+            // The projection then sets ∇·u to the fluid's volume source (volume.rs).
+            if let Some(source) = volume_source {
+                b += source[fluid_index(cloud.phase[i])] / dt;
+            }
+            let mut d = 0.0;
+            cols[0] = i as u32;
+            for (k, &j) in neighbours.of(i).iter().enumerate() {
+                let j = j as usize;
+                let c = scale
+                    * operators.laplacian_weight[start + k]
+                    * inverse_density_mean(
+                        mean,
+                        rho_i,
+                        density_of(cloud, boundary, j),
+                        fraction.get(i, k),
+                    );
+                d += c;
+                if j < n {
+                    cols[k + 1] = j as u32;
+                } else {
+                    cols[k + 1] = boundary[j - n].source;
+                    b += c * offsets[j - n];
                 }
-                let mut d = 0.0;
-                cols[0] = i as u32;
-                for (k, &j) in neighbours.of(i).iter().enumerate() {
-                    let j = j as usize;
-                    let c = scale
-                        * operators.laplacian_weight[start + k]
-                        * inverse_density_mean(
-                            mean,
-                            rho_i,
-                            density_of(cloud, boundary, j),
-                            fraction.get(i, k),
-                        );
-                    d += c;
-                    if j < n {
-                        cols[k + 1] = j as u32;
-                    } else {
-                        cols[k + 1] = boundary[j - n].source;
-                        b += c * offsets[j - n];
-                    }
-                    if let Some(jump) = jump {
-                        // p_j − p_i − J_ij across the interface (Young–Laplace).
-                        b -= c * jump.pair_jump(cloud, boundary, i, j);
-                    }
-                    vals[k + 1] = -c;
+                if let Some(jump) = jump {
+                    // p_j − p_i − J_ij across the interface (Young–Laplace).
+                    b -= c * jump.pair_jump(cloud, boundary, i, j);
                 }
-                vals[0] = d;
-                b
-            });
+                vals[k + 1] = -c;
+            }
+            vals[0] = d;
+            b
+        });
         // Fix the pressure level, which closed and periodic boxes leave free,
         // by a weak pull of every row towards the previous pressure:
         // (A + εD̄) p = b + εD̄ pⁿ with ε = LEVEL_PULL. Every point keeps its own
@@ -226,7 +222,7 @@ impl PressureSolver {
         // is spread over all rows. Pinning one point instead drops that
         // point's mass balance; its neighbourhood then compresses without
         // bound (measured in the Taylor–Green vortex).
-        let m = &mut self.matrix;
+        let m = matrix;
         let mean_diagonal = m.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n.max(1) as Real;
         let pull = LEVEL_PULL * mean_diagonal;
         for i in 0..n {
@@ -236,69 +232,66 @@ impl PressureSolver {
         }
     }
 
-    /// u ← u − Δt ∇p/ρ for every fluid point, with the pair coefficient of the solve.
-    #[allow(clippy::too_many_arguments)]
+    /// u ← u − Δt ∇p/ρ for every fluid point, with the pair coefficient of
+    /// the solve and the frame's (new) pressure.
     pub fn correct(
         &self,
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &PointCloud,
-        boundary: &[BoundaryPoint],
-        dt: Real,
+        frame: &Frame,
         mean: InterfaceMean,
-        fraction: &PairFractions,
-        normal: &[Vector],
         surface: Option<SurfaceTerms>,
         velocity: &mut [Vector],
     ) {
-        let offsets = &self.boundary_offset;
-        let jump = surface.and_then(|s| s.jump_in_equation());
+        let gradient = PressureGradient {
+            frame: *frame,
+            boundary_offset: &self.boundary_offset,
+            mean,
+            jump: surface.and_then(|s| s.jump_in_equation()),
+        };
+        let (fraction, normal) = (&frame.interface.fraction, &frame.interface.normal);
+        let dt = frame.dt;
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
             let denser = if fraction.has_pairs_across(i) && normal[i].norm_squared() > 0.0 {
-                denser_side_acceleration(
-                    operators, neighbours, cloud, boundary, offsets, fraction, jump, normal[i], i,
-                )
+                gradient.denser_side(normal[i], i)
             } else {
                 None
             };
-            *u -= dt
-                * denser.unwrap_or_else(|| {
-                    pressure_acceleration(
-                        operators, neighbours, cloud, boundary, offsets, mean, fraction, jump, i,
-                    )
-                });
+            *u -= dt * denser.unwrap_or_else(|| gradient.acceleration(i));
         });
     }
 }
 
-/// ∇p/ρ at fluid point i, m/s², with boundary pressures p_b = p_s + q_b and,
-/// with `jump`, the Young–Laplace jump taken out of each pair across the interface.
-#[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn pressure_acceleration(
-    operators: &Operators,
-    neighbours: &Neighbours,
-    cloud: &PointCloud,
-    boundary: &[BoundaryPoint],
-    boundary_offset: &[Real],
+/// ∇p/ρ of one step as the correction takes it: the boundary points'
+/// pressures p_b = p_s + q_b, the pair coefficient and, with `jump`, the
+/// Young–Laplace jump taken out of each pair across the interface.
+struct PressureGradient<'a> {
+    frame: Frame<'a>,
+    boundary_offset: &'a [Real],
     mean: InterfaceMean,
-    fraction: &PairFractions,
-    jump: Option<&InterfaceTension>,
-    i: usize,
-) -> Vector {
-    let p_i = cloud.pressure[i];
-    let rho_i = cloud.density[i];
-    let start = neighbours.offsets[i] as usize;
-    operators.pair_gradient_at(neighbours, i, |pair, j| {
-        let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
-        (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
-            * inverse_density_mean(
-                mean,
-                rho_i,
-                density_of(cloud, boundary, j),
-                fraction.get(i, pair - start),
-            )
-    })
+    jump: Option<&'a InterfaceTension>,
+}
+
+impl PressureGradient<'_> {
+    /// ∇p/ρ at fluid point i, m/s².
+    #[inline]
+    fn acceleration(&self, i: usize) -> Vector {
+        let (operators, neighbours) = (self.frame.operators, self.frame.neighbours);
+        let (cloud, boundary) = (self.frame.points, self.frame.boundary);
+        let (boundary_offset, mean, jump) = (self.boundary_offset, self.mean, self.jump);
+        let fraction = &self.frame.interface.fraction;
+        let p_i = cloud.pressure[i];
+        let rho_i = cloud.density[i];
+        let start = neighbours.offsets[i] as usize;
+        operators.pair_gradient_at(neighbours, i, |pair, j| {
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
+            (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
+                * inverse_density_mean(
+                    mean,
+                    rho_i,
+                    density_of(cloud, boundary, j),
+                    fraction.get(i, pair - start),
+                )
+        })
+    }
 }
 
 /// p of point or boundary point `j`, Pa: a boundary point carries its
@@ -318,58 +311,53 @@ fn neighbour_pressure(
     }
 }
 
-/// ∇p/ρ at a point of the denser fluid next to the interface: the weighted
-/// least-squares gradient in which a pair across the interface has its normal
-/// part stretched by the density along it, e_ij = x_ij + (ρ̄_ij/ρ_i − 1)(x_ij·n̂)n̂
-/// with ρ̄_ij = θρ_i + (1 − θ)ρ_j: the normal acceleration is continuous across the
-/// interface (the sharp pair coefficient's rule), the tangential pressure
-/// gradient is (a pair's tangential pressure difference is not the lighter
-/// fluid's acceleration). Exact for the hydrostatic pressure of a flat interface.
-#[allow(clippy::too_many_arguments)]
-fn denser_side_acceleration(
-    operators: &Operators,
-    neighbours: &Neighbours,
-    cloud: &PointCloud,
-    boundary: &[BoundaryPoint],
-    boundary_offset: &[Real],
-    fraction: &PairFractions,
-    jump: Option<&InterfaceTension>,
-    normal: Vector,
-    i: usize,
-) -> Option<Vector> {
-    let rho_i = cloud.density[i];
-    let phase = cloud.phase[i];
-    let p_i = cloud.pressure[i];
-    let start = neighbours.offsets[i] as usize;
-    let mut moment = Matrix::zeros();
-    let mut sum = Vector::zeros();
-    let mut denser = false;
-    for (k, &j) in neighbours.of(i).iter().enumerate() {
-        let j = j as usize;
-        let w = operators.weight[start + k];
-        let x = operators.separation[start + k];
-        let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
-        let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
-        let e = if phase_of(cloud, boundary, j) != phase {
-            let rho_j = density_of(cloud, boundary, j);
-            if rho_j >= rho_i {
-                return None;
-            }
-            denser = true;
-            let theta = fraction.get(i, k);
-            let rho_pair = theta * rho_i + (1.0 - theta) * rho_j;
-            x + (rho_pair / rho_i - 1.0) * x.dot(&normal) * normal
-        } else {
-            x
-        };
-        moment += w * e * e.transpose();
-        sum += w * (p_j - p_i - surface) * e;
+impl PressureGradient<'_> {
+    /// ∇p/ρ at a point of the denser fluid next to the interface: the weighted
+    /// least-squares gradient in which a pair across the interface has its normal
+    /// part stretched by the density along it, e_ij = x_ij + (ρ̄_ij/ρ_i − 1)(x_ij·n̂)n̂
+    /// with ρ̄_ij = θρ_i + (1 − θ)ρ_j: the normal acceleration is continuous across the
+    /// interface (the sharp pair coefficient's rule), the tangential pressure
+    /// gradient is (a pair's tangential pressure difference is not the lighter
+    /// fluid's acceleration). Exact for the hydrostatic pressure of a flat interface.
+    fn denser_side(&self, normal: Vector, i: usize) -> Option<Vector> {
+        let (operators, neighbours) = (self.frame.operators, self.frame.neighbours);
+        let (cloud, boundary) = (self.frame.points, self.frame.boundary);
+        let (boundary_offset, jump) = (self.boundary_offset, self.jump);
+        let fraction = &self.frame.interface.fraction;
+        let rho_i = cloud.density[i];
+        let phase = cloud.phase[i];
+        let p_i = cloud.pressure[i];
+        let start = neighbours.offsets[i] as usize;
+        let mut moment = Matrix::zeros();
+        let mut sum = Vector::zeros();
+        let mut denser = false;
+        for (k, &j) in neighbours.of(i).iter().enumerate() {
+            let j = j as usize;
+            let w = operators.weight[start + k];
+            let x = operators.separation[start + k];
+            let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
+            let e = if phase_of(cloud, boundary, j) != phase {
+                let rho_j = density_of(cloud, boundary, j);
+                if rho_j >= rho_i {
+                    return None;
+                }
+                denser = true;
+                let theta = fraction.get(i, k);
+                let rho_pair = theta * rho_i + (1.0 - theta) * rho_j;
+                x + (rho_pair / rho_i - 1.0) * x.dot(&normal) * normal
+            } else {
+                x
+            };
+            moment += w * e * e.transpose();
+            sum += w * (p_j - p_i - surface) * e;
+        }
+        if !denser {
+            return None;
+        }
+        let (inverse, regularised) = renormalisation_tensor(&moment);
+        (!regularised).then(|| inverse * sum / rho_i)
     }
-    if !denser {
-        return None;
-    }
-    let (inverse, regularised) = renormalisation_tensor(&moment);
-    (!regularised).then(|| inverse * sum / rho_i)
 }
 
 /// What surface tension brings to the pressure solve.

@@ -3,13 +3,12 @@
 //! stress ∇·(μ(∇u + ∇uᵀ)), (∇u)ᵀ∇μ, where the viscosity jumps.
 
 use crate::core::math::{Matrix, Real, Vector, DIM};
-use crate::core::neighbours::Neighbours;
-use crate::core::operators::Operators;
 use crate::core::points::PointCloud;
 use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::physics::boundary::velocity_map;
-use crate::physics::interface::{own_point, PairFractions};
-use crate::physics::settings::InterfaceMean;
+use crate::physics::frame::Frame;
+use crate::physics::interface::own_point;
+use crate::physics::settings::{InterfaceMean, Numerics};
 use crate::physics::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 
@@ -21,17 +20,15 @@ fn viscosity_of(cloud: &PointCloud, boundary: &[BoundaryPoint], j: usize) -> Rea
 
 /// Explicit viscous acceleration (1/ρ_i)⟨∇·(μ∇u)⟩_i, m/s², into `out`.
 /// `velocity` holds fluid then boundary point velocities.
-#[allow(clippy::too_many_arguments)]
 pub fn explicit_acceleration(
-    operators: &Operators,
-    neighbours: &Neighbours,
-    cloud: &PointCloud,
-    boundary: &[BoundaryPoint],
+    frame: &Frame,
     velocity: &[Vector],
     mean: InterfaceMean,
-    fraction: &PairFractions,
     out: &mut [Vector],
 ) {
+    let (operators, neighbours) = (frame.operators, frame.neighbours);
+    let (cloud, boundary) = (frame.points, frame.boundary);
+    let fraction = &frame.interface.fraction;
     out.par_iter_mut().enumerate().for_each(|(i, acc)| {
         let mu_i = cloud.viscosity[i];
         let ui = velocity[i];
@@ -63,22 +60,19 @@ pub const STIFFNESS_LIMIT: Real = 1.0;
 /// density scaling of Brackbill's CSF), so that the lighter fluid's rows are
 /// not driven by ρ₂/ρ₁ times the heavier's acceleration. Adds
 /// Δt (∇u)ᵀ∇μ/ρ̄, both gradients by Eq. 5, to `out` at the points with a
-/// neighbour of the other fluid (the caller calls it only when the fluids'
+/// neighbour of the other fluid (the run includes it only when the fluids'
 /// viscosities differ), scaled down where it would be stiffer than
 /// [`STIFFNESS_LIMIT`]. `velocity` holds fluid then boundary point velocities.
-#[allow(clippy::too_many_arguments)]
 pub fn add_transposed_stress(
-    operators: &Operators,
-    neighbours: &Neighbours,
-    cloud: &PointCloud,
-    boundary: &[BoundaryPoint],
+    frame: &Frame,
     velocity: &[Vector],
-    fraction: &PairFractions,
     mean_density: Real,
-    dt: Real,
-    spacing: Real,
     out: &mut [Vector],
 ) {
+    let (operators, neighbours) = (frame.operators, frame.neighbours);
+    let (cloud, boundary) = (frame.points, frame.boundary);
+    let fraction = &frame.interface.fraction;
+    let (dt, spacing) = (frame.dt, frame.spacing);
     out.par_iter_mut().enumerate().for_each(|(i, u)| {
         if !fraction.has_pairs_across(i) {
             return;
@@ -96,48 +90,49 @@ pub fn add_transposed_stress(
 
 /// Backward-Euler viscosity: (I − Δt/ρ ∇·(μ∇))u* = uⁿ + Δt (g + a), one solve per component.
 pub struct ImplicitViscosity {
-    /// The assembled matrix (a buffer the simulation lends to each solve in turn).
-    pub(crate) matrix: CsrMatrix,
+    /// Interface average of μ.
+    mean: InterfaceMean,
+    /// Relative residual at which each solve stops.
+    tolerance: Real,
+    /// Iteration cap of each solve.
+    max_iterations: usize,
     rhs: Vec<Real>,
     component: Vec<Real>,
     solver: BiCgStab,
 }
 
-impl Default for ImplicitViscosity {
-    fn default() -> Self {
+impl ImplicitViscosity {
+    /// The solver with the run's interface mean and the pressure solve's
+    /// tolerance and iteration cap.
+    pub fn new(numerics: &Numerics) -> Self {
         // The viscous matrix is diagonally dominant: Jacobi scaling is the
         // cheapest per step (measured with `mpldd profile` at 10⁵ points:
         // 171 ms against 275 ms with block ILU(0) and more with multigrid).
         let mut solver = BiCgStab::default();
         solver.preconditioner.kind = crate::numerics::linear_solver::PreconditionerKind::Jacobi;
         ImplicitViscosity {
-            matrix: CsrMatrix::default(),
+            mean: numerics.viscosity_mean,
+            tolerance: numerics.ppe_tolerance,
+            max_iterations: numerics.ppe_max_iterations,
             rhs: Vec::new(),
             component: Vec::new(),
             solver,
         }
     }
-}
 
-impl ImplicitViscosity {
-    /// Solves for the predicted velocity `out`. Free-slip couplings between
-    /// components (walls not aligned with an axis) are lagged to uⁿ.
-    #[allow(clippy::too_many_arguments)]
+    /// Solves for the predicted velocity `out` with body acceleration `body`
+    /// (m/s²), in `matrix` (a buffer the caller owns). Free-slip couplings
+    /// between components (walls not aligned with an axis) are lagged to uⁿ.
     pub fn solve(
         &mut self,
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &PointCloud,
+        frame: &Frame,
+        matrix: &mut CsrMatrix,
         walls: &Walls,
-        boundary: &[BoundaryPoint],
-        mean: InterfaceMean,
-        fraction: &PairFractions,
         body: Vector,
-        dt: Real,
-        tolerance: Real,
-        max_iterations: usize,
         out: &mut [Vector],
     ) -> SolveReport {
+        let (cloud, boundary) = (frame.points, frame.boundary);
+        let (tolerance, max_iterations) = (self.tolerance, self.max_iterations);
         let mut total = SolveReport {
             iterations: 0,
             relative_residual: 0.0,
@@ -147,9 +142,7 @@ impl ImplicitViscosity {
             .map(|k| velocity_map(walls, boundary, k))
             .collect();
         for axis in 0..DIM {
-            self.assemble(
-                &maps, operators, neighbours, cloud, boundary, mean, fraction, body, dt, axis,
-            );
+            self.assemble(matrix, &maps, frame, body, axis);
             self.component.clear();
             self.component
                 .extend(cloud.velocity.iter().map(|u| u[axis]));
@@ -160,7 +153,7 @@ impl ImplicitViscosity {
                 .fold(0.0, Real::max)
                 .max(1e-30);
             let report = self.solver.solve(
-                &self.matrix,
+                matrix,
                 &self.rhs,
                 &mut self.component,
                 tolerance,
@@ -178,53 +171,49 @@ impl ImplicitViscosity {
         total
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn assemble(
         &mut self,
+        matrix: &mut CsrMatrix,
         maps: &[(Matrix, Vector)],
-        operators: &Operators,
-        neighbours: &Neighbours,
-        cloud: &PointCloud,
-        boundary: &[BoundaryPoint],
-        mean: InterfaceMean,
-        fraction: &PairFractions,
+        frame: &Frame,
         body: Vector,
-        dt: Real,
         axis: usize,
     ) {
+        let (operators, neighbours) = (frame.operators, frame.neighbours);
+        let (cloud, boundary, dt) = (frame.points, frame.boundary, frame.dt);
+        let (fraction, mean) = (&frame.interface.fraction, self.mean);
         let n = cloud.len();
-        self.matrix
-            .fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
-                let factor = dt / cloud.density[i] * operators.laplacian_scale[i];
-                let start = neighbours.offsets[i] as usize;
-                let mu_i = cloud.viscosity[i];
-                let mut b = cloud.velocity[i][axis] + dt * body[axis];
-                let mut d = 1.0;
-                cols[0] = i as u32;
-                for (k, &j) in neighbours.of(i).iter().enumerate() {
-                    let j = j as usize;
-                    let c = factor
-                        * operators.laplacian_weight[start + k]
-                        * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction.get(i, k));
-                    d += c;
-                    if j < n {
-                        cols[k + 1] = j as u32;
-                        vals[k + 1] = -c;
-                    } else {
-                        let s = boundary[j - n].source as usize;
-                        // u_b = R u_s + c: its same-axis factor R_aa is implicit on the
-                        // source's column, the rest (other axes, wall velocity) lagged to uⁿ.
-                        let (r, shift) = &maps[j - n];
-                        let same_axis = r[(axis, axis)];
-                        cols[k + 1] = s as u32;
-                        vals[k + 1] = -c * same_axis;
-                        let lagged = (r * cloud.velocity[s] + shift)[axis]
-                            - same_axis * cloud.velocity[s][axis];
-                        b += c * lagged;
-                    }
+        matrix.fill_neighbour_rows(neighbours, &mut self.rhs, |i, cols, vals| {
+            let factor = dt / cloud.density[i] * operators.laplacian_scale[i];
+            let start = neighbours.offsets[i] as usize;
+            let mu_i = cloud.viscosity[i];
+            let mut b = cloud.velocity[i][axis] + dt * body[axis];
+            let mut d = 1.0;
+            cols[0] = i as u32;
+            for (k, &j) in neighbours.of(i).iter().enumerate() {
+                let j = j as usize;
+                let c = factor
+                    * operators.laplacian_weight[start + k]
+                    * mean.pair(mu_i, viscosity_of(cloud, boundary, j), fraction.get(i, k));
+                d += c;
+                if j < n {
+                    cols[k + 1] = j as u32;
+                    vals[k + 1] = -c;
+                } else {
+                    let s = boundary[j - n].source as usize;
+                    // u_b = R u_s + c: its same-axis factor R_aa is implicit on the
+                    // source's column, the rest (other axes, wall velocity) lagged to uⁿ.
+                    let (r, shift) = &maps[j - n];
+                    let same_axis = r[(axis, axis)];
+                    cols[k + 1] = s as u32;
+                    vals[k + 1] = -c * same_axis;
+                    let lagged =
+                        (r * cloud.velocity[s] + shift)[axis] - same_axis * cloud.velocity[s][axis];
+                    b += c * lagged;
                 }
-                vals[0] = d;
-                b
-            });
+            }
+            vals[0] = d;
+            b
+        });
     }
 }

@@ -233,7 +233,7 @@ pub fn scene_value(scene: &Scene, variable: Variable) -> Option<Value> {
         V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
         V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
         V::ContactAngleStatic => Value::Real(angles.map_or(90.0, |a| {
-            crate::physics::contact_angle::static_angle(
+            crate::physics::settings::static_angle(
                 a.advancing.to_radians(),
                 a.receding.to_radians(),
             )

@@ -10,10 +10,11 @@
 //! that no physical source supplied. Moving walls do work that is not
 //! accounted, so scenes with them are not checked.
 
+use crate::core::domain::Domain;
 use crate::core::math::{Real, Vector, DIM};
-use crate::core::points::DISPERSED;
-use crate::observables::dispersed_contour;
-use crate::simulation::Simulation;
+use crate::core::points::{PointCloud, DISPERSED};
+use crate::physics::settings::Physics;
+use crate::physics::walls::Walls;
 
 /// Allowed gain, as a fraction of the energy in play (kinetic energy,
 /// potential energy released, input work). The first-order time stepping
@@ -32,6 +33,19 @@ pub const SURFACE_ACCURACY: Real = 0.1;
 
 /// Steps between checks (and at the end of every `advance_to`).
 pub const CHECK_EVERY: u64 = 64;
+
+/// What the budget measures of a run: its points, box and physics.
+#[derive(Clone, Copy)]
+pub struct System<'a> {
+    /// The box and its periodic axes.
+    pub domain: &'a Domain,
+    /// Fluids and body forces.
+    pub physics: &'a Physics,
+    /// The fluid points.
+    pub cloud: &'a PointCloud,
+    /// δr, m (each point stands for δr^d of fluid).
+    pub spacing: Real,
+}
 
 /// The parts of E at one instant, J/m (per unit depth in 2D).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -55,15 +69,14 @@ impl Energy {
 
 /// Whether gravity's potential is single-valued in this run (it is not
 /// along a periodic axis).
-fn has_potential(simulation: &Simulation) -> bool {
-    let g = simulation.physics.gravity;
-    (0..DIM).all(|a| !simulation.domain.periodic[a] || g[a] == 0.0)
+fn has_potential(system: &System) -> bool {
+    let g = system.physics.gravity;
+    (0..DIM).all(|a| !system.domain.periodic[a] || g[a] == 0.0)
 }
 
 /// Whether the budget can be checked: no wall moves.
-pub fn checkable(simulation: &Simulation) -> bool {
-    simulation
-        .walls
+pub fn checkable(walls: &Walls) -> bool {
+    walls
         .segments
         .iter()
         .all(|s| s.velocity.norm_squared() == 0.0)
@@ -71,19 +84,19 @@ pub fn checkable(simulation: &Simulation) -> bool {
 
 /// The acceleration whose work is integrated (not a potential): a(t), plus g
 /// where it runs along a periodic axis.
-pub fn working_acceleration(simulation: &Simulation) -> Vector {
-    let a = simulation.physics.body_acceleration;
-    if has_potential(simulation) {
+pub fn working_acceleration(system: &System) -> Vector {
+    let a = system.physics.body_acceleration;
+    if has_potential(system) {
         a
     } else {
-        a + simulation.physics.gravity
+        a + system.physics.gravity
     }
 }
 
 /// Σ m a·u, W/m: the power of acceleration `a` on the current velocities.
-pub fn power(simulation: &Simulation, a: &Vector) -> Real {
-    let volume = simulation.numerics.particle_spacing.powi(DIM as i32);
-    let c = &simulation.cloud;
+pub fn power(system: &System, a: &Vector) -> Real {
+    let volume = system.spacing.powi(DIM as i32);
+    let c = system.cloud;
     c.velocity
         .iter()
         .zip(&c.density)
@@ -92,12 +105,12 @@ pub fn power(simulation: &Simulation, a: &Vector) -> Real {
 }
 
 /// E of the run now.
-pub fn measure(simulation: &Simulation) -> Energy {
-    let c = &simulation.cloud;
-    let spacing = simulation.numerics.particle_spacing;
+pub fn measure(system: &System) -> Energy {
+    let c = system.cloud;
+    let spacing = system.spacing;
     let volume = spacing.powi(DIM as i32);
-    let g = simulation.physics.gravity;
-    let potential_on = has_potential(simulation);
+    let g = system.physics.gravity;
+    let potential_on = has_potential(system);
     let (mut kinetic, mut potential) = (0.0, 0.0);
     for i in 0..c.len() {
         let m = c.density[i] * volume;
@@ -109,10 +122,17 @@ pub fn measure(simulation: &Simulation) -> Energy {
     // σ × the fluid–fluid length, and with the contact angle model the wall's
     // part: wetting a length L of wall changes the energy by (σ_SL − σ_SG)L =
     // −σ cosθ_s L (Young).
-    let surface = match simulation.physics.surface_tension.filter(|s| s.sigma > 0.0) {
+    let surface = match system.physics.surface_tension.filter(|s| s.sigma > 0.0) {
         Some(st) if c.count(DISPERSED) > 0 => {
-            let contour = dispersed_contour(simulation);
-            let wall = simulation
+            let inside: Vec<bool> = c.phase.iter().map(|&p| p == DISPERSED).collect();
+            let contour = crate::observables::contour::phase_contour(
+                &c.position,
+                &inside,
+                system.domain,
+                spacing,
+                crate::observables::CONTOUR_RADIUS * spacing,
+            );
+            let wall = system
                 .physics
                 .contact_angle
                 .map_or(0.0, |ca| -ca.static_angle().cos() * contour.wetted_length);
@@ -138,13 +158,13 @@ pub struct Budget {
 
 impl Budget {
     /// The budget of a run from its current (initial) state.
-    pub fn start(simulation: &Simulation) -> Budget {
-        let initial = measure(simulation);
-        let c = &simulation.cloud;
-        let volume = simulation.numerics.particle_spacing.powi(DIM as i32);
+    pub fn start(system: &System) -> Budget {
+        let initial = measure(system);
+        let c = system.cloud;
+        let volume = system.spacing.powi(DIM as i32);
         let mass: Real = c.density.iter().map(|rho| rho * volume).sum();
-        let height = simulation.domain.extent().norm();
-        let g = simulation.physics.gravity.norm();
+        let height = system.domain.extent().norm();
+        let g = system.physics.gravity.norm();
         // A millionth of what gravity could release over the box, plus the
         // kinetic energy of everything moving at 1e-6 m/s.
         let floor =

@@ -9,14 +9,18 @@ use crate::core::math::{Real, Vector};
 use crate::core::neighbours::{NeighbourSearch, Neighbours};
 use crate::core::operators::Operators;
 use crate::core::points::PointCloud;
+use crate::numerics::linear_solver::{CsrMatrix, SolveReport};
 use crate::physics::boundary;
+use crate::physics::contact_angle::{TripleLine, LINE_SPEED_PERIODS};
+use crate::physics::forces::{self, prediction_terms, ForceTerm};
+use crate::physics::frame::Geometry;
 use crate::physics::interface::InterfaceGeometry;
-use crate::physics::pressure::PressureSolver;
+use crate::physics::pressure::{self, PressureSolver, SurfaceTerms};
 use crate::physics::settings::{
-    ContactAngleModel, Numerics, Physics, SurfaceTensionModel, ViscosityScheme, ViscousStress,
+    ContactAngle, ContactAngleModel, Numerics, Physics, SurfaceTension, ViscosityScheme,
 };
-use crate::physics::shifting;
-use crate::physics::viscosity::{self, ImplicitViscosity};
+use crate::physics::shifting::Shifting;
+use crate::physics::surface_tension::InterfaceTension;
 use crate::physics::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 use std::fmt;
@@ -233,24 +237,111 @@ impl StageClock {
     }
 }
 
-/// Scratch storage reused between steps.
+/// What one step builds of the points before the dynamics: boundary points,
+/// neighbours, operators and the interface (kept between steps for their
+/// storage, and as the last step's outputs).
 #[derive(Default)]
-struct Workspace {
+struct StepGeometry {
+    boundary: Vec<BoundaryPoint>,
+    /// Fluid then boundary point positions, m.
+    all_positions: Vec<Vector>,
     neighbours: Neighbours,
     operators: Operators,
     interface: InterfaceGeometry,
-    boundary: Vec<BoundaryPoint>,
-    all_positions: Vec<Vector>,
+}
+
+impl StepGeometry {
+    /// The frame's geometry over the points `cloud` in `domain`.
+    fn view<'a>(
+        &'a self,
+        cloud: &'a PointCloud,
+        domain: &'a Domain,
+        numerics: &Numerics,
+    ) -> Geometry<'a> {
+        Geometry {
+            points: cloud,
+            boundary: &self.boundary,
+            neighbours: &self.neighbours,
+            operators: &self.operators,
+            interface: &self.interface,
+            domain,
+            spacing: numerics.particle_spacing,
+            radius: numerics.support_radius(),
+        }
+    }
+}
+
+/// The solvers and buffers of the step's dynamics (prediction, pressure,
+/// correction, shifting), built when the run is made.
+struct Dynamics {
+    /// The prediction's terms, in order (forces.rs).
+    forces: Vec<Box<dyn ForceTerm>>,
+    pressure: PressureSolver,
+    shifting: Shifting,
+    /// The one sparse-matrix buffer: the implicit viscous solve and the
+    /// pressure solve fill it in turn.
+    matrix: CsrMatrix,
+    /// Fluid then boundary point velocities: uⁿ for the prediction, u* for
+    /// the divergence, m/s.
     all_velocity: Vec<Vector>,
-    acceleration: Vec<Vector>,
+    /// u*, then uⁿ⁺¹, of each fluid point, m/s.
     predicted: Vec<Vector>,
-    shift: Vec<Vector>,
-    /// Curvature and Young–Laplace jumps (scenes with surface tension).
-    tension: crate::physics::surface_tension::InterfaceTension,
-    /// Where the interface meets a wall (scenes with the contact angle model).
-    triple_line: crate::physics::contact_angle::TripleLine,
-    /// The one sparse-matrix buffer, lent to the viscous and the pressure solve in turn.
-    matrix: crate::numerics::linear_solver::CsrMatrix,
+}
+
+impl Dynamics {
+    fn new(physics: &Physics, numerics: &Numerics) -> Dynamics {
+        Dynamics {
+            forces: prediction_terms(physics, numerics),
+            pressure: PressureSolver::default(),
+            shifting: Shifting::new(numerics.particle_spacing, numerics.support_radius()),
+            matrix: CsrMatrix::default(),
+            all_velocity: Vec::new(),
+            predicted: Vec::new(),
+        }
+    }
+}
+
+/// The interface effects of a run, decided when it is made.
+#[derive(Clone, Copy)]
+struct InterfaceEffects {
+    /// Surface tension, where σ > 0.
+    surface_tension: Option<SurfaceTension>,
+    /// The contact angle model, where its σ > 0.
+    contact_angle: Option<ContactAngle>,
+    /// Whether the triple line is found: walls, and either effect.
+    wetting: bool,
+    /// The time over which Eq. 13's line speed is averaged, s: a few
+    /// capillary periods of a spacing (0 without the contact angle model).
+    line_filter_time: Real,
+}
+
+impl InterfaceEffects {
+    fn new(physics: &Physics, numerics: &Numerics, walls: &Walls) -> InterfaceEffects {
+        let spacing = numerics.particle_spacing;
+        let contact_angle = physics.contact_angle.filter(|c| c.sigma > 0.0);
+        let surface_tension = physics.surface_tension.filter(|s| s.sigma > 0.0);
+        InterfaceEffects {
+            surface_tension,
+            contact_angle,
+            wetting: !walls.is_empty() && (contact_angle.is_some() || surface_tension.is_some()),
+            line_filter_time: contact_angle.map_or(0.0, |m| {
+                LINE_SPEED_PERIODS * (physics.mean_density() * spacing.powi(3) / m.sigma).sqrt()
+            }),
+        }
+    }
+
+    /// What surface tension brings to the pressure solve, with this step's `tension`.
+    fn surface_terms<'a>(
+        &self,
+        tension: &'a InterfaceTension,
+        spacing: Real,
+    ) -> Option<SurfaceTerms<'a>> {
+        self.surface_tension.map(|settings| SurfaceTerms {
+            tension,
+            settings,
+            spacing,
+        })
+    }
 }
 
 /// A two-phase flow run.
@@ -259,9 +350,11 @@ pub struct Simulation {
     pub domain: Domain,
     /// The wall elements.
     pub walls: Walls,
-    /// Fluids and body forces.
+    /// Fluids and body forces (which effects the step has is read from them
+    /// when the run is made; only `body_acceleration` may change after).
     pub physics: Physics,
-    /// Numerical settings.
+    /// Numerical settings (read when the run is made; see
+    /// [`Simulation::set_viscosity_scheme`]).
     pub numerics: Numerics,
     /// The fluid points.
     pub cloud: PointCloud,
@@ -271,16 +364,19 @@ pub struct Simulation {
     pub steps: u64,
     /// What the last step did.
     pub last_step: StepReport,
-    /// Σ_j W_ij of a point inside a perfect lattice (shifting reference).
-    lattice_weight_sum: Real,
     search: Box<dyn NeighbourSearch>,
-    pressure: PressureSolver,
-    implicit_viscosity: ImplicitViscosity,
-    work: Workspace,
+    geometry: StepGeometry,
+    /// Curvature and Young–Laplace jumps (scenes with surface tension).
+    tension: InterfaceTension,
+    /// Where the interface meets a wall (scenes with walls and surface
+    /// tension or the contact angle model).
+    triple_line: TripleLine,
+    effects: InterfaceEffects,
+    dynamics: Dynamics,
     pool: WorkerPool,
     /// E(0) of the energy budget, from the state of the first step (None
     /// before it and where the budget cannot be checked: moving walls).
-    energy_budget: Option<crate::simulation::energy::Budget>,
+    energy_budget: Option<energy::Budget>,
     /// Work of the inputs so far, J/m.
     input_work: Real,
     /// The fluids' mean number densities at the first step (volume.rs).
@@ -357,7 +453,8 @@ impl Drop for WorkerPool {
 }
 
 impl Simulation {
-    /// A run of `cloud` in `domain` with `walls`, starting at t = 0.
+    /// A run of `cloud` in `domain` with `walls`, starting at t = 0; the
+    /// terms of its step are chosen here from `physics` and `numerics`.
     pub fn new(
         domain: Domain,
         walls: Walls,
@@ -366,22 +463,21 @@ impl Simulation {
         cloud: PointCloud,
     ) -> Self {
         let pool = WorkerPool::new(numerics.threads);
-        let lattice_weight_sum =
-            shifting::lattice_weight_sum(numerics.particle_spacing, numerics.support_radius());
         Simulation {
+            search: numerics.neighbour_search.build(),
+            effects: InterfaceEffects::new(&physics, &numerics, &walls),
+            dynamics: Dynamics::new(&physics, &numerics),
             domain,
             walls,
-            search: numerics.neighbour_search.build(),
             physics,
             numerics,
             cloud,
             time: 0.0,
             steps: 0,
             last_step: StepReport::default(),
-            lattice_weight_sum,
-            pressure: PressureSolver::default(),
-            implicit_viscosity: ImplicitViscosity::default(),
-            work: Workspace::default(),
+            geometry: StepGeometry::default(),
+            tension: InterfaceTension::default(),
+            triple_line: TripleLine::default(),
             pool,
             energy_budget: None,
             input_work: 0.0,
@@ -390,11 +486,27 @@ impl Simulation {
         }
     }
 
+    /// Switches the viscous scheme (explicit or implicit) of the steps to come.
+    pub fn set_viscosity_scheme(&mut self, scheme: ViscosityScheme) {
+        self.numerics.viscosity = scheme;
+        self.dynamics.forces = prediction_terms(&self.physics, &self.numerics);
+    }
+
+    /// What the energy budget measures of the run now.
+    fn energy_system(&self) -> energy::System<'_> {
+        energy::System {
+            domain: &self.domain,
+            physics: &self.physics,
+            cloud: &self.cloud,
+            spacing: self.numerics.particle_spacing,
+        }
+    }
+
     /// Starts the energy budget from the current state where it can be
     /// checked (no moving walls).
     fn start_energy_budget(&mut self) {
-        self.energy_budget = crate::simulation::energy::checkable(self)
-            .then(|| self.install(crate::simulation::energy::Budget::start));
+        self.energy_budget = energy::checkable(&self.walls)
+            .then(|| self.install(|s| energy::Budget::start(&s.energy_system())));
     }
 
     /// Runs `work` in this run's thread pool (so that nothing of it uses
@@ -441,23 +553,23 @@ impl Simulation {
 
     /// The neighbour lists of the last step (fluid rows; indices ≥ cloud.len() are boundary points).
     pub fn neighbours(&self) -> &Neighbours {
-        &self.work.neighbours
+        &self.geometry.neighbours
     }
 
     /// Interface curvature κ of the last step at points with a neighbour of the
     /// other fluid, 1/m (0 elsewhere; empty without surface tension).
     pub fn curvature(&self) -> &[Real] {
-        &self.work.tension.curvature
+        &self.tension.curvature
     }
 
     /// The triple line of the last step (empty without the contact angle model).
-    pub fn triple_line(&self) -> &crate::physics::contact_angle::TripleLine {
-        &self.work.triple_line
+    pub fn triple_line(&self) -> &TripleLine {
+        &self.triple_line
     }
 
     /// The boundary points of the last step.
     pub fn boundary_points(&self) -> &[BoundaryPoint] {
-        &self.work.boundary
+        &self.geometry.boundary
     }
 
     /// Advances to exactly `end_time`, sub-stepping with the adaptive Δt.
@@ -481,10 +593,7 @@ impl Simulation {
             }
         }
         // The last step checked already where it was one of every CHECK_EVERY.
-        if self
-            .steps
-            .is_multiple_of(crate::simulation::energy::CHECK_EVERY)
-        {
+        if self.steps.is_multiple_of(energy::CHECK_EVERY) {
             Ok(())
         } else {
             self.check_energy()
@@ -503,7 +612,7 @@ impl Simulation {
         let Some(budget) = &self.energy_budget else {
             return Ok(());
         };
-        let now = self.install(crate::simulation::energy::measure);
+        let now = self.install(|s| energy::measure(&s.energy_system()));
         match budget.excess(&now, self.input_work) {
             None => Ok(()),
             Some((gain, allowed)) => Err(SolverError::EnergyGrowth {
@@ -531,39 +640,90 @@ impl Simulation {
         let pool = self.pool.pool();
         let report = pool.install(|| self.step_in_pool(dt_limit, split_last))?;
         self.last_step = report;
-        if self
-            .steps
-            .is_multiple_of(crate::simulation::energy::CHECK_EVERY)
-        {
+        if self.steps.is_multiple_of(energy::CHECK_EVERY) {
             self.check_energy()?;
         }
         Ok(report)
     }
 
+    /// One step in the order of the method: boundary points and
+    /// neighbours, operators, the interface, Δt, the prediction, the
+    /// pressure equation, the correction and move, particle shifting.
     fn step_in_pool(
         &mut self,
         dt_limit: Real,
         split_last: bool,
     ) -> Result<StepReport, SolverError> {
-        let n = self.cloud.len();
-        let radius = self.support_radius();
-        let spacing = self.numerics.particle_spacing;
         let start_time = self.time;
         let body = self.physics.total_body_acceleration();
-
-        // 1. Boundary points, neighbours, operators.
         let mut clock = StageClock::start();
         let mut timings = StageTimings::default();
-        let w = &mut self.work;
+
+        // 1. Boundary points, neighbours, operators, the interface.
+        self.find_neighbours(start_time)?;
+        timings.neighbours = clock.lap();
+        self.build_operators();
+        timings.operators = clock.lap();
+        self.locate_interface(start_time);
+        timings.interface = clock.lap();
+
+        // 2. Time step.
+        let (dt, limit, courant_dt) = self.choose_time_step(dt_limit, split_last, start_time)?;
+
+        // 3. Predict u* = uⁿ + Δt [(1/ρ)∇·(μ∇u) + g + a].
+        let viscous_iterations = self.predict(dt, body, start_time)?;
+        timings.prediction = clock.lap();
+
+        // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
+        let solve = self.solve_pressure(dt, body, courant_dt, start_time)?;
+        timings.pressure = clock.lap();
+
+        // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
+        self.correct_and_move(dt);
+        timings.correction = clock.lap();
+
+        // 6. Particle shifting.
+        self.shift_points(dt, courant_dt);
+        timings.shifting = clock.lap();
+
+        let report = StepReport {
+            timings,
+            dt,
+            ppe_iterations: solve.iterations,
+            ppe_residual: solve.relative_residual,
+            viscous_iterations,
+            boundary_points: self.geometry.boundary.len(),
+            regularised: self.geometry.operators.regularised,
+            limit,
+        };
+        if self.energy_budget.is_some() {
+            let system = self.energy_system();
+            let a = energy::working_acceleration(&system);
+            if a.norm_squared() > 0.0 {
+                self.input_work += dt * energy::power(&system, &a);
+            }
+        }
+        self.time += dt;
+        self.steps += 1;
+        self.check(start_time)?;
+        Ok(report)
+    }
+
+    /// Boundary points on the walls and the neighbour lists over fluid and
+    /// boundary points; Err where a point has no neighbour of its fluid.
+    fn find_neighbours(&mut self, start_time: Real) -> Result<(), SolverError> {
+        let n = self.cloud.len();
+        let radius = self.support_radius();
+        let g = &mut self.geometry;
         self.walls
-            .project(&self.cloud.position, radius, &mut w.boundary);
-        w.all_positions.clear();
-        w.all_positions.extend_from_slice(&self.cloud.position);
-        w.all_positions
-            .extend(w.boundary.iter().map(|b| b.position));
+            .project(&self.cloud.position, radius, &mut g.boundary);
+        g.all_positions.clear();
+        g.all_positions.extend_from_slice(&self.cloud.position);
+        g.all_positions
+            .extend(g.boundary.iter().map(|b| b.position));
         self.search
-            .search(&w.all_positions, n, &self.domain, radius, &mut w.neighbours);
-        if let Some(point) = stray_point(&self.cloud, &w.neighbours) {
+            .search(&g.all_positions, n, &self.domain, radius, &mut g.neighbours);
+        if let Some(point) = stray_point(&self.cloud, &g.neighbours) {
             return Err(SolverError::StrayPoint {
                 time: start_time,
                 point,
@@ -571,76 +731,76 @@ impl Simulation {
                 support: self.numerics.support_factor,
             });
         }
-        timings.neighbours = clock.lap();
-        w.operators.laplacian = self.numerics.laplacian;
-        w.operators
-            .update(&w.all_positions, &w.neighbours, &self.domain, radius);
-        timings.operators = clock.lap();
-        w.interface.update(
-            &w.operators,
-            &w.neighbours,
+        Ok(())
+    }
+
+    /// M_i, B_i, o_i and L_ij (Eq. 5, 6).
+    fn build_operators(&mut self) {
+        let radius = self.support_radius();
+        let g = &mut self.geometry;
+        g.operators.laplacian = self.numerics.laplacian;
+        g.operators
+            .update(&g.all_positions, &g.neighbours, &self.domain, radius);
+    }
+
+    /// Interface points, normals and crossing fractions; where the run has
+    /// them, the triple line (the contact angle model sets how the interface
+    /// continues beyond the wall in the curvature fit) and the curvature
+    /// with its Young–Laplace jumps.
+    fn locate_interface(&mut self, time: Real) {
+        let spacing = self.numerics.particle_spacing;
+        let radius = self.support_radius();
+        let effects = self.effects;
+        let g = &mut self.geometry;
+        g.interface.update(
+            &g.operators,
+            &g.neighbours,
             &self.cloud,
-            &w.boundary,
+            &g.boundary,
             spacing,
         );
-        // The contact angle model at the triple line: it sets how the
-        // interface continues beyond the wall in the curvature fit, its
-        // force joins the prediction below.
-        let contact_angle = self.physics.contact_angle.filter(|c| c.sigma > 0.0);
-        let surface_tension = self.physics.surface_tension.filter(|s| s.sigma > 0.0);
-        let wetting =
-            !self.walls.is_empty() && (contact_angle.is_some() || surface_tension.is_some());
-        if !wetting {
-            w.triple_line.points.clear();
+        if !effects.wetting {
+            self.triple_line.points.clear();
         } else {
-            // Eq. 13's line speed is averaged over a few capillary periods of a spacing.
-            let filter_time = contact_angle.map_or(0.0, |m| {
-                crate::physics::contact_angle::LINE_SPEED_PERIODS
-                    * (self.physics.mean_density() * spacing.powi(3) / m.sigma).sqrt()
-            });
-            w.triple_line.update(
-                contact_angle.as_ref(),
+            let step = self
+                .geometry
+                .view(&self.cloud, &self.domain, &self.numerics);
+            self.triple_line.update(
+                effects.contact_angle.as_ref(),
                 &mut self.contact_lines,
-                start_time,
-                filter_time,
-                &w.interface,
-                &w.operators,
-                &w.neighbours,
-                &self.cloud,
-                &w.boundary,
-                spacing,
-                radius,
+                time,
+                effects.line_filter_time,
+                &step,
             );
-            if contact_angle.is_some() {
-                w.triple_line.let_slip(&self.cloud, radius, &mut w.boundary);
+            if effects.contact_angle.is_some() {
+                self.triple_line
+                    .let_slip(&self.cloud, radius, &mut self.geometry.boundary);
             }
         }
-        if let Some(st) = &surface_tension {
-            w.tension.update(
-                st,
-                &w.interface,
-                &w.operators,
-                &w.neighbours,
-                &self.cloud,
-                wetting.then_some(&w.triple_line),
-                radius,
-            );
+        if let Some(st) = &effects.surface_tension {
+            let step = self
+                .geometry
+                .view(&self.cloud, &self.domain, &self.numerics);
+            self.tension
+                .update(st, &step, effects.wetting.then_some(&self.triple_line));
         }
-        if let Some(model) = &contact_angle {
-            if surface_tension.is_some() && model.model == ContactAngleModel::Printed {
-                w.triple_line.add_jumps(model, spacing, &mut w.tension.jump);
+        if let Some(model) = &effects.contact_angle {
+            if effects.surface_tension.is_some() && model.model == ContactAngleModel::Printed {
+                self.triple_line
+                    .add_jumps(model, spacing, &mut self.tension.jump);
             }
         }
-        let surface = surface_tension.map(|settings| crate::physics::pressure::SurfaceTerms {
-            tension: &w.tension,
-            settings,
-            spacing,
-        });
-        let csf = surface.filter(|s| s.settings.model == SurfaceTensionModel::Csf);
+    }
 
-        timings.interface = clock.lap();
-
-        // 2. Time step.
+    /// Δt, the limit that set it and the Courant step alone; Err where it is
+    /// too small to advance.
+    fn choose_time_step(
+        &self,
+        dt_limit: Real,
+        split_last: bool,
+        start_time: Real,
+    ) -> Result<(Real, TimeStepLimits, Real), SolverError> {
+        let spacing = self.numerics.particle_spacing;
         let (natural_dt, mut limit, courant_dt) =
             time_step::limits(&self.cloud, &self.physics, &self.numerics);
         let mut dt = natural_dt;
@@ -663,110 +823,58 @@ impl Simulation {
                 dt,
             });
         }
+        Ok((dt, limit, courant_dt))
+    }
 
-        // 3. Predict u* = uⁿ + Δt [(1/ρ)∇·(μ∇u) + g + a].
-        w.all_velocity.clear();
-        w.all_velocity.extend_from_slice(&self.cloud.velocity);
-        boundary::fill_velocity(&self.walls, &w.boundary, &mut w.all_velocity);
-        let mut viscous_iterations = 0;
-        w.predicted.resize(n, Vector::zeros());
-        match self.numerics.viscosity {
-            ViscosityScheme::Explicit => {
-                w.acceleration.resize(n, Vector::zeros());
-                viscosity::explicit_acceleration(
-                    &w.operators,
-                    &w.neighbours,
-                    &self.cloud,
-                    &w.boundary,
-                    &w.all_velocity,
-                    self.numerics.viscosity_mean,
-                    &w.interface.fraction,
-                    &mut w.acceleration,
-                );
-                w.predicted
-                    .par_iter_mut()
-                    .zip(self.cloud.velocity.par_iter())
-                    .zip(w.acceleration.par_iter())
-                    .for_each(|((ustar, u), acc)| *ustar = u + dt * (acc + body));
-            }
-            ViscosityScheme::Implicit => {
-                std::mem::swap(&mut w.matrix, &mut self.implicit_viscosity.matrix);
-                let report = self.implicit_viscosity.solve(
-                    &w.operators,
-                    &w.neighbours,
-                    &self.cloud,
-                    &self.walls,
-                    &w.boundary,
-                    self.numerics.viscosity_mean,
-                    &w.interface.fraction,
-                    body,
-                    dt,
-                    self.numerics.ppe_tolerance,
-                    self.numerics.ppe_max_iterations,
-                    &mut w.predicted,
-                );
-                std::mem::swap(&mut w.matrix, &mut self.implicit_viscosity.matrix);
-                viscous_iterations = report.iterations;
-                if !report.converged {
-                    return Err(SolverError::ViscosityNotConverged {
-                        time: start_time,
-                        residual: report.relative_residual,
-                    });
-                }
-            }
+    /// u* from uⁿ by the run's force terms; the iterations of their solves.
+    fn predict(&mut self, dt: Real, body: Vector, start_time: Real) -> Result<usize, SolverError> {
+        let n = self.cloud.len();
+        let d = &mut self.dynamics;
+        d.all_velocity.clear();
+        d.all_velocity.extend_from_slice(&self.cloud.velocity);
+        boundary::fill_velocity(&self.walls, &self.geometry.boundary, &mut d.all_velocity);
+        d.predicted.resize(n, Vector::zeros());
+        let frame = self
+            .geometry
+            .view(&self.cloud, &self.domain, &self.numerics)
+            .at(dt);
+        let sources = forces::Sources {
+            velocity: &d.all_velocity,
+            body,
+            walls: &self.walls,
+            tension: &self.tension,
+            triple_line: &self.triple_line,
+        };
+        let mut iterations = 0;
+        for term in &mut d.forces {
+            iterations += term
+                .predict(&frame, &sources, &mut d.matrix, &mut d.predicted)
+                .map_err(|e| SolverError::ViscosityNotConverged {
+                    time: start_time,
+                    residual: e.residual,
+                })?;
         }
-        // The viscous stress's (∇u)ᵀ∇μ part, where the viscosity jumps.
-        if self.numerics.viscous_stress == ViscousStress::Full
-            && self.physics.fluids[0].viscosity != self.physics.fluids[1].viscosity
-        {
-            viscosity::add_transposed_stress(
-                &w.operators,
-                &w.neighbours,
-                &self.cloud,
-                &w.boundary,
-                &w.all_velocity,
-                &w.interface.fraction,
-                self.physics.mean_density(),
-                dt,
-                spacing,
-                &mut w.predicted,
-            );
-        }
-        // The continuum surface force, after the viscous step of either scheme.
-        if let Some(csf) = csf {
-            csf.tension.apply_csf(
-                &w.operators,
-                &w.neighbours,
-                &self.cloud,
-                &w.boundary,
-                dt,
-                &mut w.predicted,
-            );
-        }
+        Ok(iterations)
+    }
 
-        if let Some(model) = &contact_angle {
-            if model.model == ContactAngleModel::Printed {
-                w.triple_line.apply_force(
-                    model,
-                    spacing,
-                    self.physics.mean_density(),
-                    dt,
-                    &mut w.predicted,
-                );
-            }
-        }
-
-        timings.prediction = clock.lap();
-
-        // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
-        w.all_velocity.truncate(n);
-        w.all_velocity.copy_from_slice(&w.predicted);
+    /// The new pressure from u*, written to the points where the solve converged.
+    fn solve_pressure(
+        &mut self,
+        dt: Real,
+        body: Vector,
+        courant_dt: Real,
+        start_time: Real,
+    ) -> Result<SolveReport, SolverError> {
+        let n = self.cloud.len();
+        let d = &mut self.dynamics;
+        d.all_velocity.truncate(n);
+        d.all_velocity.copy_from_slice(&d.predicted);
         boundary::fill_velocity_for_divergence(
             &self.walls,
-            &w.boundary,
+            &self.geometry.boundary,
             &body,
             dt,
-            &mut w.all_velocity,
+            &mut d.all_velocity,
         );
         // Each fluid keeps its volume: a uniform divergence source per fluid
         // that returns its volume, Σ δr²/C_i over its points, to the initial
@@ -774,10 +882,10 @@ impl Simulation {
         let volume_source = (self.numerics.volume_correction > 0.0)
             .then(|| {
                 crate::physics::volume::NumberDensity::measure(
-                    &w.operators,
-                    &w.neighbours,
+                    &self.geometry.operators,
+                    &self.geometry.neighbours,
                     &self.cloud.phase,
-                    self.lattice_weight_sum,
+                    d.shifting.lattice_weight_sum(),
                 )
             })
             .flatten()
@@ -787,21 +895,21 @@ impl Simulation {
                     .is_finite()
                     .then(|| now.source(&reference, self.numerics.volume_correction / courant_dt))
             });
-        std::mem::swap(&mut w.matrix, &mut self.pressure.matrix);
-        let solve = self.pressure.solve(
-            &w.operators,
-            &w.neighbours,
-            &mut self.cloud,
-            &w.boundary,
-            &w.all_velocity,
-            &w.interface.fraction,
+        let frame = self
+            .geometry
+            .view(&self.cloud, &self.domain, &self.numerics)
+            .at(dt);
+        let sources = pressure::Sources {
+            velocity: &d.all_velocity,
             body,
-            dt,
-            &self.numerics,
-            surface,
+            surface: self
+                .effects
+                .surface_terms(&self.tension, self.numerics.particle_spacing),
             volume_source,
-        );
-        std::mem::swap(&mut w.matrix, &mut self.pressure.matrix);
+        };
+        let solve = d
+            .pressure
+            .solve(&frame, &mut d.matrix, &sources, &self.numerics);
         if !solve.converged {
             return Err(SolverError::PressureNotConverged {
                 time: start_time,
@@ -809,73 +917,53 @@ impl Simulation {
                 residual: solve.relative_residual,
             });
         }
+        d.pressure.store(&mut self.cloud.pressure);
+        Ok(solve)
+    }
 
-        timings.pressure = clock.lap();
-
-        // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
-        self.pressure.correct(
-            &w.operators,
-            &w.neighbours,
-            &self.cloud,
-            &w.boundary,
-            dt,
+    /// uⁿ⁺¹ = u* − Δt ∇p/ρ and xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹, kept off the walls.
+    fn correct_and_move(&mut self, dt: Real) {
+        let spacing = self.numerics.particle_spacing;
+        let d = &mut self.dynamics;
+        let frame = self
+            .geometry
+            .view(&self.cloud, &self.domain, &self.numerics)
+            .at(dt);
+        d.pressure.correct(
+            &frame,
             self.numerics.pressure_mean,
-            &w.interface.fraction,
-            &w.interface.normal,
-            surface,
-            &mut w.predicted,
+            self.effects.surface_terms(&self.tension, spacing),
+            &mut d.predicted,
         );
-        std::mem::swap(&mut self.cloud.velocity, &mut w.predicted);
+        std::mem::swap(&mut self.cloud.velocity, &mut d.predicted);
         let domain = &self.domain;
         self.cloud
             .position
             .par_iter_mut()
             .zip(self.cloud.velocity.par_iter())
             .for_each(|(x, u)| *x = domain.wrap(*x + dt * u));
-        keep_off_walls(&self.walls, &w.boundary, &mut self.cloud, spacing);
+        keep_off_walls(
+            &self.walls,
+            &self.geometry.boundary,
+            &mut self.cloud,
+            spacing,
+        );
+    }
 
-        timings.correction = clock.lap();
-
-        // 6. Particle shifting, tangential to interfaces and walls, by the
-        // fraction of a Courant step this step is: the shift per unit time
-        // does not depend on which limit set Δt (docs/method.md).
+    /// Particle shifting, tangential to interfaces and walls, by the
+    /// fraction of a Courant step this step is: the shift per unit time
+    /// does not depend on which limit set Δt (docs/method.md).
+    fn shift_points(&mut self, dt: Real, courant_dt: Real) {
         let shifting = self.numerics.shifting * (dt / courant_dt).min(1.0);
         if shifting > 0.0 {
-            shifting::shift(
-                &w.neighbours,
-                &mut self.cloud,
-                &w.boundary,
-                &w.interface,
-                &self.domain,
-                radius,
-                spacing,
-                shifting,
-                self.lattice_weight_sum,
-                &mut w.shift,
-            );
+            let step = self
+                .geometry
+                .view(&self.cloud, &self.domain, &self.numerics);
+            self.dynamics.shifting.plan(&step, shifting);
+            self.dynamics
+                .shifting
+                .apply(&mut self.cloud.position, &self.domain);
         }
-
-        timings.shifting = clock.lap();
-        let report = StepReport {
-            timings,
-            dt,
-            ppe_iterations: solve.iterations,
-            ppe_residual: solve.relative_residual,
-            viscous_iterations,
-            boundary_points: w.boundary.len(),
-            regularised: w.operators.regularised,
-            limit,
-        };
-        if self.energy_budget.is_some() {
-            let a = crate::simulation::energy::working_acceleration(self);
-            if a.norm_squared() > 0.0 {
-                self.input_work += dt * crate::simulation::energy::power(self, &a);
-            }
-        }
-        self.time += dt;
-        self.steps += 1;
-        self.check(start_time)?;
-        Ok(report)
     }
 
     fn check(&self, start_time: Real) -> Result<(), SolverError> {
