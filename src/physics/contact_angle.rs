@@ -44,8 +44,8 @@ pub const MIRROR_REACH: Real = 0.9;
 
 /// The turn of the continuation towards 180° that is always allowed, rad:
 /// 2 × 22.5°, the fold limit's own reach at θ_curr = 130°, so that nothing
-/// changes below that (a right angle's turn, tried first, let the 150°
-/// droplet overshoot its cap and still rock at 20 s). Where θ_curr is within
+/// changes below that (a right angle's turn let a non-wetting droplet
+/// overshoot its cap). Where θ_curr is within
 /// 22.5° of 180° the continuation reaches 180° itself, past the fold limit:
 /// its image then lies on the fluid's side and is kept there
 /// ([`fold_limits`]); at 180° the interface and its image are symmetric
@@ -119,9 +119,9 @@ impl TriplePoint {
 
 /// The time over which the contact line's speed is averaged, in capillary
 /// periods of one spacing, √(ρ̄δr³/σ). The fluid's velocity at the triple
-/// points carries the grid-scale capillary ripple at about that period
-/// (±3 mm/s at the sessile droplet's δr = 4 mm, against a line creeping at
-/// 1–2 mm/s); averaged over a few of them the line's own motion remains.
+/// points carries the grid-scale capillary ripple at about that period, as
+/// fast as the line's own creep; averaged over a few of them the line's own
+/// motion remains.
 pub const LINE_SPEED_PERIODS: Real = 4.0;
 
 /// Walls whose normals agree to this cosine (25°) hold the same end of the

@@ -15,7 +15,7 @@
 //! The correction uses the same pair coefficient:
 //! ∇p/ρ|_i = B_i Σ_j W_ij x_ij φ_ij (p_j − p_i), except at the denser fluid's
 //! points next to the interface, whose gradient takes the pair coefficient's
-//! rule for the normal part only (`denser_side_acceleration`). With the sharp
+//! rule for the normal part only (`PressureGradient::denser_side`). With the sharp
 //! pair coefficient of [`crate::physics::interface`], a fluid at rest under gravity with
 //! a flat interface is in discrete balance to round-off either way.
 

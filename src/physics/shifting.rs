@@ -16,8 +16,9 @@ use rayon::prelude::*;
 pub const MAX_SHIFT: Real = 0.05;
 
 /// Distance to the nearest point of the other fluid, in δr, beyond which a
-/// point near the interface may shift towards it (docs/method.md: 1.0 let the
-/// interface rows creep together, 1.6 left the gaps behind a rising bubble).
+/// point near the interface may shift towards it (docs/method.md, "Particle
+/// shifting": nearer lets the interface rows creep together, further leaves
+/// the gaps behind a rising bubble).
 pub const GAP: Real = 1.3;
 
 /// The nearest a shift brings a point to a wall, in δr.

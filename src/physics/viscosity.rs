@@ -47,10 +47,9 @@ pub fn explicit_acceleration(
 
 /// The largest explicit stiffness Δt |∇μ|/(ρ̄ δr) of the transposed stress at
 /// a point; beyond it the term is scaled down to it. With the mean density ρ̄
-/// neither Hysing case comes near it (|∇μ| is at most 0.38 Δμ/δr on a
-/// lattice: about 0.1 in case 1 and 0.2 in case 2 at their natural Δt), so it
-/// is a guard; with the point's own density case 2's bubble points reached
-/// 150 and blew up in four steps unscaled.
+/// it is a guard that the Hysing cases do not reach; with a point's own
+/// density the light fluid's points went far beyond it and blew up
+/// (docs/method.md, "Viscous stress where μ jumps").
 pub const STIFFNESS_LIMIT: Real = 1.0;
 
 /// The rest of the viscous stress where μ varies: ∇·(μ(∇u + ∇uᵀ)) =
@@ -106,8 +105,8 @@ impl ImplicitViscosity {
     /// tolerance and iteration cap.
     pub fn new(numerics: &Numerics) -> Self {
         // The viscous matrix is diagonally dominant: Jacobi scaling is the
-        // cheapest per step (measured with `mpldd profile` at 10⁵ points:
-        // 171 ms against 275 ms with block ILU(0) and more with multigrid).
+        // cheapest per step (cheaper than block ILU(0) and multigrid, by
+        // `mpldd profile`).
         let mut solver = BiCgStab::default();
         solver.preconditioner.kind = crate::numerics::linear_solver::PreconditionerKind::Jacobi;
         ImplicitViscosity {

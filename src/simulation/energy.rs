@@ -18,17 +18,15 @@ use crate::physics::walls::Walls;
 
 /// Allowed gain, as a fraction of the energy in play (kinetic energy,
 /// potential energy released, input work). The first-order time stepping
-/// gains energy where Δt is large: the falling blob at δr = 0.05 with
-/// implicit viscosity (Δt = 0.056 s) gains 52 % of it in its first step, 19 %
-/// after six. A run gone unstable gains all of it (the static droplet at
-/// density ratio 1000 and Laplace number 25 000: 102 %).
+/// gains a good part of it where Δt is large (implicit viscosity); a run
+/// gone unstable gains all of it (docs/method.md, "Energy budget").
 pub const TOLERANCE: Real = 0.8;
 
 /// Allowed gain for measuring the interface length, as a fraction of the
-/// surface energy: the contour's length is accurate to about 1 % on smooth
-/// shapes at its kernel radius (observables::CONTOUR_RADIUS), but the
-/// smoothing cuts corners: the square droplet's initial length comes out
-/// about 6 % short (at 2 % its rounding off read as a gain and stopped it).
+/// surface energy: the contour's smoothing (its kernel radius,
+/// observables::CONTOUR_RADIUS) cuts corners, so a shape with corners (the
+/// square droplet) starts with its length short, and its rounding off must
+/// not read as a gain.
 pub const SURFACE_ACCURACY: Real = 0.1;
 
 /// Steps between checks (and at the end of every `advance_to`).

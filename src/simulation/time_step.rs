@@ -66,8 +66,9 @@ pub fn limits(
         }
     }
     if let Some(st) = physics.surface_tension.filter(|s| s.sigma > 0.0) {
-        // Brackbill's limit with the mean density (method.md): the lighter
-        // fluid's density made it 20× stricter at ratio 800 (docs/method.md).
+        // Brackbill's limit with the mean density (docs/method.md, "Time
+        // step"): the lighter fluid's density made it far stricter at large
+        // density ratios.
         let density = physics.mean_density();
         consider(
             (density * spacing.powi(3) / (2.0 * std::f64::consts::PI * st.sigma)).sqrt(),
