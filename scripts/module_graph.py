@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-LAYERS = ["core", "numerics", "physics", "simulation", "observables", "scene", "output", "fmi"]
+LAYERS = ["core", "geometry2d", "numerics", "physics", "simulation", "observables", "scene", "output", "fmi"]
 PATH = re.compile(r"\b(crate|super)((?:::[a-z_][a-z0-9_]*)+)")
 
 

@@ -5,6 +5,8 @@
 //! (docs/architecture.md draws them):
 //! - [`core`]: numbers, the domain, the point cloud, neighbours, kernels and
 //!   the LDD operators;
+//! - [`geometry2d`]: what is written for the plane only: wall segments, the
+//!   circle fits, the phase contour, the seeding rings;
 //! - [`numerics`]: sparse matrices, the linear solvers, multigrid;
 //! - [`physics`]: the settings of a run and each term of the step: walls,
 //!   the interface, pressure, viscosity, shifting, volume, surface tension,
@@ -18,6 +20,7 @@
 
 pub mod core;
 pub mod fmi;
+pub mod geometry2d;
 pub mod numerics;
 pub mod observables;
 pub mod output;

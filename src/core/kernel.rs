@@ -1,4 +1,6 @@
-//! The LDD weight function W_ij = W(|x_ij| / r_s).
+//! The kernels: the LDD weight function W_ij = W(|x_ij| / r_s), and the
+//! Wendland kernel that smooths the phase indicator of the contour
+//! (geometry2d::contour).
 
 use crate::core::math::Real;
 
@@ -23,4 +25,12 @@ pub fn weight_derivative(distance: Real, radius: Real) -> Real {
     } else {
         -2.0 * (1.0 - q) / radius
     }
+}
+
+/// Wendland C2 kernel shape (1 − q)⁴ (1 + 4q), unnormalised, for q = r / R < 1.
+#[inline]
+pub fn wendland_c2(q: Real) -> Real {
+    let s = 1.0 - q;
+    let s2 = s * s;
+    s2 * s2 * (1.0 + 4.0 * q)
 }

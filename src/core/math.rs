@@ -1,7 +1,22 @@
-//! The one place that fixes the scalar type and the spatial dimension.
+//! The scalar type and the spatial dimension.
 //!
-//! Every module writes `Vector`, `Matrix` and `DIM` from here, so a 3D build
-//! is a change of this file (or a feature that selects it), not a rewrite.
+//! Every module writes `Vector`, `Matrix` and `DIM` from here. The point
+//! cloud, the domain, the neighbour search, the kernels, the LDD operators
+//! (their moment matrices and quadratic terms are sized by `DIM`), the
+//! linear solvers and the pressure, viscosity, shifting and volume terms are
+//! written for any `DIM`. A 3D build needs, besides `DIM = 3` here:
+//!
+//! - a `geometry3d` beside [`geometry2d`](crate::geometry2d) (wall
+//!   elements, the circle fit, the phase contour, the seeding rings; its
+//!   module doc says what each becomes);
+//! - physics::surface_tension and physics::contact_angle, which gather the
+//!   interface points for a circle fit and mirror the interface through the
+//!   contact point's line: in 3D a sphere fit and a contact line, mirrored
+//!   through a plane;
+//! - observables::wetting, the contact angles at the two ends of a
+//!   droplet's wetted floor (in 3D an angle along the contact line);
+//! - the scene's shapes (rectangle, circle, polygon) and the variable
+//!   table, which names x and y components, with the FMU's variables.
 
 /// Floating-point type of every physical quantity.
 pub type Real = f64;

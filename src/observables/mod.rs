@@ -1,21 +1,13 @@
 //! What a scene measures: observables of the dispersed phase (fluid 2) and of
 //! the whole flow, computed from the point cloud.
 
-pub mod contour;
 pub mod wetting;
 
 use crate::core::math::{Real, Vector, DIM};
 use crate::core::points::{PointCloud, DISPERSED};
+use crate::geometry2d::contour::{self, CONTOUR_RADIUS};
 use crate::scene::variables::Variable;
 use crate::simulation::Simulation;
-
-/// Kernel radius of the phase contours, in δr (observables::contour: about
-/// 0.5 % on a droplet's perimeter and area at 20 δr radius).
-pub const CONTOUR_RADIUS: Real = 4.0;
-
-/// Contour vertices closer to the wall than this, in δr, are left out of the
-/// contact angle's fit (the contour bends within its kernel radius of a wall).
-pub const CONTACT_ANGLE_SKIP: Real = 2.0;
 
 /// The contour of fluid 2 (its area, interface length, wetted box sides).
 pub fn dispersed_contour(simulation: &Simulation) -> contour::Contour {
@@ -106,8 +98,11 @@ impl Observables {
         // point. Its wetted length on the floor is that between its ends'
         // feet (the contour's wall pieces reach about a spacing beyond or
         // short of the contact points, their kernel's width).
-        let floor =
-            wetting::floor_contact(&c2, simulation.domain.min[1], CONTACT_ANGLE_SKIP * spacing);
+        let floor = wetting::floor_contact(
+            &c2,
+            simulation.domain.min[1],
+            wetting::CONTACT_ANGLE_SKIP * spacing,
+        );
         o.contact_angle = floor.map_or([180.0; 2], |c| {
             [c.angles.0.to_degrees(), c.angles.1.to_degrees()]
         });

@@ -20,20 +20,20 @@
 //!
 //! A droplet that leans (on a tilted wall) has its centroid moved downhill of
 //! the middle of its wetted floor: the downhill half is steeper, the uphill
-//! half flatter (their circles' centres on the middle's vertical hid that: a
-//! droplet pinned under a tilt read 89.4 / 89.0° where a local fit of its
-//! contour within half its height of the floor reads 77.7 / 95.2°, on the
-//! centroid's vertical 86.7 / 92.0°: the lean shows, about a third of it). The
-//! contour bends within its kernel radius of the floor (its indicator sees no
-//! points beyond the wall), so vertices closer to the floor than `skip` are
-//! left out of the fit, and the circle is extrapolated to the floor. Local
-//! fits (a parabola or circle within 10–20 δr of the contact point) scattered
-//! by 5–15° on lattice caps at 30–40 points per radius: the contour's ripple
-//! of a spacing's length decides a short fit.
+//! half flatter, which circles centred on the middle's vertical would hide.
+//! The contour bends within its kernel radius of the floor (its indicator
+//! sees no points beyond the wall), so vertices closer to the floor than
+//! `skip` are left out of the fit, and the circle is extrapolated to the
+//! floor. Local fits (a parabola or circle near the contact point) scatter:
+//! the contour's ripple of a spacing's length decides a short fit.
 
-use super::contour::Contour;
 use crate::core::math::{Real, Vector};
+use crate::geometry2d::contour::Contour;
 use std::f64::consts::FRAC_PI_2;
+
+/// Contour vertices closer to the wall than this, in δr, are left out of the
+/// contact angle's fit (the contour bends within its kernel radius of a wall).
+pub const CONTACT_ANGLE_SKIP: Real = 2.0;
 
 /// The droplet's contact with the floor, from the circles fitted at its ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,9 +84,9 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
     if right <= left {
         return None;
     }
-    // A cap's centred circles meet the floor within 1.5 δr of the contour's
-    // contact points; on a puddle, whose top is flat, they miss them by
-    // 12–40 δr (lattice shapes, tests below).
+    // A cap's centred circles meet the floor close to the contour's contact
+    // points; on a puddle, whose top is flat, they miss them by far (lattice
+    // shapes, tests below).
     let reach = 1.5 * skip;
     // Where a circle meets the floor on the side of `contact`: (angle, foot,
     // its lowest point over the floor where it passes above it, else 0), if
@@ -454,7 +454,7 @@ mod tests {
         for offset in [0.0, 0.25, 0.5] {
             let axis = 0.2 + offset * spacing;
             let contour = lattice_cap(theta, radius, spacing, axis);
-            let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
+            let c = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing)
                 .unwrap_or_else(|| panic!("no contact at {degrees}°"));
             length = length.max(100.0 * (c.wetted_length() / chord - 1.0).abs());
             for a in [c.angles.0, c.angles.1] {
@@ -500,10 +500,9 @@ mod tests {
             let theta = degrees.to_radians();
             let radius = sessile_cap_radius(theta);
             let contour = lattice_cap(theta, radius, spacing, 0.2);
-            let (left, right) =
-                floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-                    .map(|c| c.angles)
-                    .unwrap_or_else(|| panic!("no angles at {degrees}°"));
+            let (left, right) = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing)
+                .map(|c| c.angles)
+                .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             println!(
                 "cap of {degrees}° (R = {radius:.4} m): measured {:.2}° / {:.2}°",
                 left.to_degrees(),
@@ -534,12 +533,12 @@ mod tests {
         }
         let inside: Vec<bool> = positions.iter().map(|&x| inside(x)).collect();
         let domain = crate::core::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
-        super::super::contour::phase_contour(
+        crate::geometry2d::contour::phase_contour(
             &positions,
             &inside,
             &domain,
             spacing,
-            super::super::CONTOUR_RADIUS * spacing,
+            crate::geometry2d::contour::CONTOUR_RADIUS * spacing,
         )
     }
 
@@ -579,8 +578,8 @@ mod tests {
                 }
                 let contour =
                     lattice_shape(spacing, puddle(0.02, 0.38, height, degrees.to_radians()));
-                let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-                    .expect("a contact");
+                let c =
+                    floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing).expect("a contact");
                 let (left, right) = (c.angles.0.to_degrees(), c.angles.1.to_degrees());
                 println!("δr {spacing}, {degrees}° puddle {height} m high: {left:.1}° / {right:.1}°, wetted {:.4} m", c.wetted_length());
                 for measured in [left, right] {
@@ -606,8 +605,7 @@ mod tests {
         // 18.7°), and the contour's own wetted length; never NaN.
         let spacing = 0.004;
         let contour = lattice_shape(spacing, puddle(0.02, 0.38, 0.01, 30.0_f64.to_radians()));
-        let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-            .expect("a contact");
+        let c = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing).expect("a contact");
         for angle in [c.angles.0, c.angles.1] {
             assert!(
                 angle.to_degrees() > 5.0 && angle.to_degrees() < 45.0,

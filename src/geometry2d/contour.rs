@@ -63,13 +63,24 @@
 //! around a node holds one phase only, c is known without the sums (0, or 1
 //! where a point is within R). The Shepard sums are only done near the
 //! interface, by a sweep over node rows (in parallel) of the points sorted by
-//! y. The marching costs O(number of nodes). For 10⁵ points and a droplet
-//! this takes ~20 ms on two cores; when every bin holds both phases it falls
-//! back to O(N (R/δr)²) sums everywhere: ~50–80 ms.
+//! y. The marching costs O(number of nodes). When every bin holds both
+//! phases it falls back to O(N (R/δr)²) sums everywhere.
+//!
+//! The bins are not [`core::neighbours`](crate::core::neighbours): that
+//! search lists the neighbours of each point among the points, in index
+//! order, while the contour asks which phases the 3×3 block around a grid
+//! node holds and sums over the points in y order. Its lists would be
+//! needed for every node (about four per point), most of them only to learn
+//! that the node is far from the interface.
 
 use crate::core::domain::Domain;
+use crate::core::kernel::wendland_c2;
 use crate::core::math::{Real, Vector, DIM};
 use rayon::prelude::*;
+
+/// Kernel radius of the phase contours, in δr: the radius that keeps both
+/// the smoothing bias and the staircase ripple small (see Accuracy above).
+pub const CONTOUR_RADIUS: Real = 4.0;
 
 /// The level-1/2 contour of the smoothed dispersed-phase indicator (2D).
 ///
@@ -111,9 +122,8 @@ impl Contour {
     /// near the circle contributes at first order. A square with its sides
     /// along the axes has −π²/60 = −0.164, the same square as a diamond
     /// (corners on the axes) +0.164. From the contour, not the points: it
-    /// does not depend on how evenly the points fill the droplet (on the
-    /// points, counting each as δr², the seeded circle with ε = 0.05 read
-    /// 0.033), nor see the odd point a tip sheds as the extent does. One
+    /// does not depend on how evenly the points fill the droplet, nor see
+    /// the odd point a tip sheds as the extent does. One
     /// droplet's measure; 0 where the contour encloses nothing. A region cut
     /// by a periodic side is not closed by these pieces: there it means
     /// nothing. (2D: z = x + iy.)
@@ -281,14 +291,6 @@ fn xy(x: Real, y: Real) -> Vector {
     v
 }
 
-/// Wendland C2 kernel shape (1 − q)⁴ (1 + 4q), unnormalised, for q = r / R < 1.
-#[inline]
-fn wendland(q: Real) -> Real {
-    let s = 1.0 - q;
-    let s2 = s * s;
-    s2 * s2 * (1.0 + 4.0 * q)
-}
-
 /// Adds the kernel weights of one point to a run of nodes of a row: node
 /// x coordinates `xs` (plus `offset`, which includes −x_p), squared vertical
 /// distance `dy2`, 1/R² `inv_r2` and point colour `chi`.
@@ -306,7 +308,7 @@ fn accumulate(
         let dx = x + offset;
         // q ≤ 1 up to round-off in the node range; W(1) = 0.
         let q = ((dx * dx + dy2) * inv_r2).min(1.0).sqrt();
-        wendland(q)
+        wendland_c2(q)
     };
     if chi > 0.0 {
         for ((s, s_in), &x) in sum.iter_mut().zip(sum_in.iter_mut()).zip(xs) {
@@ -968,8 +970,8 @@ mod tests {
                 for (p, &b) in pts.iter().zip(inside) {
                     let q = d.separation(&x, p).norm() / radius;
                     if q < 1.0 {
-                        sum += wendland(q);
-                        sum_in += if b { wendland(q) } else { 0.0 };
+                        sum += wendland_c2(q);
+                        sum_in += if b { wendland_c2(q) } else { 0.0 };
                     }
                 }
                 out.push(if sum > 0.0 { sum_in / sum } else { 0.0 });
@@ -1075,7 +1077,7 @@ mod tests {
         let d = Domain::new(xy(-0.1, -0.1), xy(0.1, 0.1));
         let pts = lattice(&d, h);
         let inside: Vec<bool> = pts.iter().map(|p| shape(p[0], p[1])).collect();
-        phase_contour(&pts, &inside, &d, h, crate::observables::CONTOUR_RADIUS * h)
+        phase_contour(&pts, &inside, &d, h, CONTOUR_RADIUS * h)
     }
 
     #[test]
