@@ -26,8 +26,12 @@
 //! `skip` are left out of the fit, and the circle is extrapolated to the
 //! floor. Local fits (a parabola or circle near the contact point) scatter:
 //! the contour's ripple of a spacing's length decides a short fit.
+//!
+//! The circles are geometry2d::circle's: centred on the vertical
+//! ([`circle_over`]), and with the centre free ([`kasa_circle`]).
 
 use crate::core::math::{Real, Vector};
+use crate::geometry2d::circle::{circle_over, kasa_circle};
 use crate::geometry2d::contour::Contour;
 use std::f64::consts::FRAC_PI_2;
 
@@ -149,7 +153,7 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
             .collect();
         points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         points.dedup();
-        if let Some(cap) = fit_circle_over(&points, axis)
+        if let Some(cap) = circle_over(&points, axis)
             .and_then(|circle| meets_floor(circle, contact, into_droplet, true))
         {
             return cap;
@@ -182,7 +186,7 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
                 .filter(|x| (x[0] - rise[0]) * into_droplet <= 0.0)
                 .collect();
             if let Some(circle) = (!film)
-                .then(|| fit_circle(&end))
+                .then(|| kasa_circle(&end))
                 .flatten()
                 .and_then(|circle| meets_floor(circle, contact, into_droplet, false))
             {
@@ -220,59 +224,6 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         feet: (l.1, r.1),
         height,
     })
-}
-
-/// The least-squares circle through `points` (|x|² + D x + E y + F = 0,
-/// linear in D, E, F): centre and radius, or None for fewer than three
-/// points or points on a line.
-fn fit_circle(points: &[Vector]) -> Option<(Vector, Real)> {
-    if points.len() < 3 {
-        return None;
-    }
-    // About the points' mean, for the conditioning.
-    let mean = points.iter().sum::<Vector>() / points.len() as Real;
-    let mut normal = nalgebra::Matrix3::<Real>::zeros();
-    let mut rhs = nalgebra::Vector3::<Real>::zeros();
-    for p in points {
-        let d = p - mean;
-        let row = nalgebra::Vector3::new(d[0], d[1], 1.0);
-        normal += row * row.transpose();
-        rhs -= row * d.norm_squared();
-    }
-    let [a, b, c]: [Real; 3] = normal.lu().solve(&rhs)?.into();
-    let centre = Vector::from([-0.5 * a, -0.5 * b]);
-    let r2 = centre.norm_squared() - c;
-    (r2 > 0.0 && r2.is_finite()).then(|| (mean + centre, r2.sqrt()))
-}
-
-/// The least-squares circle through `points` whose centre lies on the
-/// vertical x = `axis` ((x − axis)² + y² = 2 y y_c + R² − y_c², linear in y_c
-/// and R² − y_c²): centre and radius, or None for fewer than two points or
-/// points all at one height.
-fn fit_circle_over(points: &[Vector], axis: Real) -> Option<(Vector, Real)> {
-    if points.len() < 2 {
-        return None;
-    }
-    // Heights relative to their mean, for the conditioning.
-    let mean = points.iter().map(|p| p[1]).sum::<Real>() / points.len() as Real;
-    let (mut syy, mut sy, mut n, mut sby, mut sb) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for p in points {
-        let (x, y) = (p[0] - axis, p[1] - mean);
-        let b = x * x + y * y;
-        syy += 4.0 * y * y;
-        sy += 2.0 * y;
-        n += 1.0;
-        sby += 2.0 * y * b;
-        sb += b;
-    }
-    let det = syy * n - sy * sy;
-    if det.abs() <= 1e-300 || !det.is_finite() {
-        return None;
-    }
-    let yc = (sby * n - sy * sb) / det;
-    let c = (syy * sb - sy * sby) / det;
-    let r2 = c + yc * yc;
-    (r2 > 0.0 && r2.is_finite()).then(|| (Vector::from([axis, mean + yc]), r2.sqrt()))
 }
 
 #[cfg(test)]

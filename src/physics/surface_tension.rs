@@ -246,7 +246,8 @@ pub(crate) fn fit_circle(
     if samples.len() < 6 {
         return None;
     }
-    let (a, centre) = crate::core::math::pratt_circle(&samples)?;
+    let crate::geometry2d::circle::Fit { a, centre, .. } =
+        crate::geometry2d::circle::fit(&samples, crate::geometry2d::circle::Normalisation::Pratt)?;
     let curvature = if a == 0.0 {
         0.0
     } else {
