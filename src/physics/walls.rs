@@ -6,11 +6,16 @@
 //! onto it; its boundary point is placed at the mirror image of the fluid
 //! point through that foot, x_b = 2 x_foot − x_s, so that a point near the
 //! wall sees a full support and the wall conditions are imposed
-//! symmetrically. Boundary points on the wall itself (the first reading) made
-//! the approximate projection unstable next to walls (measured; see
-//! docs/method.md).
+//! symmetrically (boundary points on the wall itself make the approximate
+//! projection unstable next to walls: docs/method.md).
+//!
+//! The geometry of an element, its normal and the projection of a point onto
+//! it, is [`geometry2d::segment`](crate::geometry2d::segment); the conditions
+//! a wall imposes are here. Only the mirroring near a corner, through the
+//! element's line, is written for any dimension.
 
 use crate::core::math::{Real, Vector};
+use crate::geometry2d::segment;
 
 /// The velocity condition a wall imposes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -115,16 +120,10 @@ impl Walls {
             for k in 0..count {
                 let a = line.points[k];
                 let b = line.points[(k + 1) % n];
-                let t = b - a;
-                let mut normal = Vector::new(-t[1], t[0]).normalize();
-                let mid = 0.5 * (a + b);
-                if (interior - mid).dot(&normal) < 0.0 {
-                    normal = -normal;
-                }
                 segments.push(WallSegment {
                     start: a,
                     end: b,
-                    normal,
+                    normal: segment::normal_towards(a, b, interior),
                     condition: line.condition,
                     velocity: line.velocity,
                     wall: w,
@@ -149,16 +148,10 @@ impl Walls {
         for (i, x) in positions.iter().enumerate() {
             let first = out.len();
             for (s, seg) in self.segments.iter().enumerate() {
-                let d = (x - seg.start).dot(&seg.normal);
-                if d < 0.0 || d >= radius {
+                let Some((foot, d)) = segment::project(seg.start, seg.end, seg.normal, x, radius)
+                else {
                     continue;
-                }
-                let t = seg.end - seg.start;
-                let along = (x - seg.start).dot(&t) / t.norm_squared();
-                if !(0.0..=1.0).contains(&along) {
-                    continue;
-                }
-                let foot = seg.start + along * t;
+                };
                 out.push(BoundaryPoint {
                     position: 2.0 * foot - x,
                     foot,

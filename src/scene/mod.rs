@@ -7,6 +7,7 @@ pub mod variables;
 use crate::core::domain::Domain;
 use crate::core::math::{Real, Shown, Vector, DIM};
 use crate::core::points::{lattice, Fluid, PointCloud, CONTINUOUS, DISPERSED};
+use crate::geometry2d::rings;
 use crate::physics::settings::Seeding;
 use crate::physics::settings::{Numerics, Physics};
 use crate::physics::walls::{Polyline, WallCondition, Walls};
@@ -116,6 +117,17 @@ impl Circle {
     /// Whether `x` lies inside the (perturbed) circle.
     fn contains(&self, x: &Vector) -> bool {
         (x - Vector::from(self.center)).norm() <= self.radius * self.stretch(x)
+    }
+
+    /// Whether `x` lies where the circle's seeding rings replace the lattice.
+    fn in_ring_band(&self, x: &Vector, spacing: Real) -> bool {
+        rings::in_ring_band(
+            Vector::from(self.center),
+            self.radius,
+            |x| self.stretch(x),
+            x,
+            spacing,
+        )
     }
 }
 
@@ -236,55 +248,6 @@ impl Region {
 /// The fewest particle spacings across a fluid region's narrowest width: a
 /// coarser lattice does not resolve its shape (a droplet of one or two points).
 pub const REGION_SPACINGS: Real = 4.0;
-
-/// Layers of conforming rings on each side of a circle's boundary.
-const RING_LAYERS: usize = 3;
-
-/// Whether `x` lies where a circle's rings replace the lattice: inside the
-/// circle and within RING_LAYERS spacings outside it.
-fn in_ring_band(c: &Circle, x: &Vector, spacing: Real) -> bool {
-    let r = (x - Vector::from(c.center)).norm();
-    r < (c.radius + RING_LAYERS as Real * spacing) * c.stretch(x)
-}
-
-/// Rings at r = R + (k + ½)δr, k < RING_LAYERS, and r = R − (k + ½)δr down
-/// to the centre, each of round(2πr/δr) points, every other ring turned by
-/// half a spacing. A surface mode stretches every ring radially by its
-/// 1 + ε cos nφ.
-fn ring_points(c: &Circle, spacing: Real) -> Vec<Vector> {
-    debug_assert_eq!(DIM, 2, "ring seeding is written for 2D");
-    let centre = Vector::from(c.center);
-    let mut radii = Vec::new();
-    for k in 0..RING_LAYERS {
-        radii.push(c.radius + (k as Real + 0.5) * spacing);
-    }
-    let mut r = c.radius - 0.5 * spacing;
-    while r > 0.25 * spacing {
-        radii.push(r);
-        r -= spacing;
-    }
-    if r > -0.25 * spacing {
-        radii.push(0.0);
-    }
-    let mut out = Vec::new();
-    for (k, &r) in radii.iter().enumerate() {
-        if r == 0.0 {
-            out.push(centre);
-            continue;
-        }
-        // Every ring left has r > δr/4, so at least two points.
-        let count = (2.0 * std::f64::consts::PI * r / spacing).round() as usize;
-        let turn = if k % 2 == 1 { 0.5 } else { 0.0 };
-        for m in 0..count {
-            let angle = 2.0 * std::f64::consts::PI * (m as Real + turn) / count as Real;
-            let mut x = centre;
-            x[0] += r * angle.cos();
-            x[1] += r * angle.sin();
-            out.push(centre + (x - centre) * c.stretch(&x));
-        }
-    }
-    out
-}
 
 fn polygon_contains(points: &[[Real; DIM]], x: &Vector) -> bool {
     let mut inside = false;
@@ -597,11 +560,11 @@ impl Scene {
         };
         let mut positions: Vec<Vector> = lattice(&domain.min, &domain.max, spacing)
             .into_iter()
-            .filter(|x| circles.iter().all(|c| !in_ring_band(c, x, spacing)))
+            .filter(|x| circles.iter().all(|c| !c.in_ring_band(x, spacing)))
             .collect();
         for c in &circles {
             positions.extend(
-                ring_points(c, spacing)
+                rings::ring_points(Vector::from(c.center), c.radius, |x| c.stretch(x), spacing)
                     .into_iter()
                     .filter(|x| {
                         (0..DIM).all(|a| {
@@ -612,7 +575,7 @@ impl Scene {
                     .filter(|x| {
                         circles
                             .iter()
-                            .all(|o| std::ptr::eq(*o, *c) || !in_ring_band(o, x, spacing))
+                            .all(|o| std::ptr::eq(*o, *c) || !o.in_ring_band(x, spacing))
                     }),
             );
         }
@@ -903,7 +866,7 @@ impl Scene {
                 .filter_map(|r| r.circle.as_ref())
                 .map(|c| {
                     let reach = c.radius * (1.0 + c.mode.map_or(0.0, |m| m[1].abs()))
-                        + RING_LAYERS as Real * spacing;
+                        + rings::RING_LAYERS as Real * spacing;
                     std::f64::consts::PI * (reach / spacing).powi(2)
                 })
                 .sum(),
