@@ -27,7 +27,7 @@ fn run(density_ratio: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64, f64) {
         speeds.push(o.max_speed);
     }
     // The droplet's area is what its points carry, N₂·δr² (the contour's
-    // area is smoothed low by about 0.7 % here: observables::contour).
+    // area is smoothed low by about 0.7 % here: geometry2d::contour).
     let spacing = sim.numerics.particle_spacing;
     let area = sim.cloud.count(mpldd::core::points::DISPERSED) as f64 * spacing * spacing;
     let radius = (area / std::f64::consts::PI).sqrt();

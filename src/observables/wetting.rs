@@ -20,20 +20,24 @@
 //!
 //! A droplet that leans (on a tilted wall) has its centroid moved downhill of
 //! the middle of its wetted floor: the downhill half is steeper, the uphill
-//! half flatter (their circles' centres on the middle's vertical hid that: a
-//! droplet pinned under a tilt read 89.4 / 89.0° where a local fit of its
-//! contour within half its height of the floor reads 77.7 / 95.2°, on the
-//! centroid's vertical 86.7 / 92.0°: the lean shows, about a third of it). The
-//! contour bends within its kernel radius of the floor (its indicator sees no
-//! points beyond the wall), so vertices closer to the floor than `skip` are
-//! left out of the fit, and the circle is extrapolated to the floor. Local
-//! fits (a parabola or circle within 10–20 δr of the contact point) scattered
-//! by 5–15° on lattice caps at 30–40 points per radius: the contour's ripple
-//! of a spacing's length decides a short fit.
+//! half flatter, which circles centred on the middle's vertical would hide.
+//! The contour bends within its kernel radius of the floor (its indicator
+//! sees no points beyond the wall), so vertices closer to the floor than
+//! `skip` are left out of the fit, and the circle is extrapolated to the
+//! floor. Local fits (a parabola or circle near the contact point) scatter:
+//! the contour's ripple of a spacing's length decides a short fit.
+//!
+//! The circles are geometry2d::circle's: centred on the vertical
+//! ([`circle_over`]), and with the centre free ([`kasa_circle`]).
 
-use super::contour::Contour;
 use crate::core::math::{Real, Vector};
+use crate::geometry2d::circle::{circle_over, kasa_circle};
+use crate::geometry2d::contour::Contour;
 use std::f64::consts::FRAC_PI_2;
+
+/// Contour vertices closer to the wall than this, in δr, are left out of the
+/// contact angle's fit (the contour bends within its kernel radius of a wall).
+pub const CONTACT_ANGLE_SKIP: Real = 2.0;
 
 /// The droplet's contact with the floor, from the circles fitted at its ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,9 +88,9 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
     if right <= left {
         return None;
     }
-    // A cap's centred circles meet the floor within 1.5 δr of the contour's
-    // contact points; on a puddle, whose top is flat, they miss them by
-    // 12–40 δr (lattice shapes, tests below).
+    // A cap's centred circles meet the floor close to the contour's contact
+    // points; on a puddle, whose top is flat, they miss them by far (lattice
+    // shapes, tests below).
     let reach = 1.5 * skip;
     // Where a circle meets the floor on the side of `contact`: (angle, foot,
     // its lowest point over the floor where it passes above it, else 0), if
@@ -149,7 +153,7 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
             .collect();
         points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         points.dedup();
-        if let Some(cap) = fit_circle_over(&points, axis)
+        if let Some(cap) = circle_over(&points, axis)
             .and_then(|circle| meets_floor(circle, contact, into_droplet, true))
         {
             return cap;
@@ -182,7 +186,7 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
                 .filter(|x| (x[0] - rise[0]) * into_droplet <= 0.0)
                 .collect();
             if let Some(circle) = (!film)
-                .then(|| fit_circle(&end))
+                .then(|| kasa_circle(&end))
                 .flatten()
                 .and_then(|circle| meets_floor(circle, contact, into_droplet, false))
             {
@@ -220,59 +224,6 @@ pub fn floor_contact(contour: &Contour, floor: Real, skip: Real) -> Option<Floor
         feet: (l.1, r.1),
         height,
     })
-}
-
-/// The least-squares circle through `points` (|x|² + D x + E y + F = 0,
-/// linear in D, E, F): centre and radius, or None for fewer than three
-/// points or points on a line.
-fn fit_circle(points: &[Vector]) -> Option<(Vector, Real)> {
-    if points.len() < 3 {
-        return None;
-    }
-    // About the points' mean, for the conditioning.
-    let mean = points.iter().sum::<Vector>() / points.len() as Real;
-    let mut normal = nalgebra::Matrix3::<Real>::zeros();
-    let mut rhs = nalgebra::Vector3::<Real>::zeros();
-    for p in points {
-        let d = p - mean;
-        let row = nalgebra::Vector3::new(d[0], d[1], 1.0);
-        normal += row * row.transpose();
-        rhs -= row * d.norm_squared();
-    }
-    let [a, b, c]: [Real; 3] = normal.lu().solve(&rhs)?.into();
-    let centre = Vector::from([-0.5 * a, -0.5 * b]);
-    let r2 = centre.norm_squared() - c;
-    (r2 > 0.0 && r2.is_finite()).then(|| (mean + centre, r2.sqrt()))
-}
-
-/// The least-squares circle through `points` whose centre lies on the
-/// vertical x = `axis` ((x − axis)² + y² = 2 y y_c + R² − y_c², linear in y_c
-/// and R² − y_c²): centre and radius, or None for fewer than two points or
-/// points all at one height.
-fn fit_circle_over(points: &[Vector], axis: Real) -> Option<(Vector, Real)> {
-    if points.len() < 2 {
-        return None;
-    }
-    // Heights relative to their mean, for the conditioning.
-    let mean = points.iter().map(|p| p[1]).sum::<Real>() / points.len() as Real;
-    let (mut syy, mut sy, mut n, mut sby, mut sb) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for p in points {
-        let (x, y) = (p[0] - axis, p[1] - mean);
-        let b = x * x + y * y;
-        syy += 4.0 * y * y;
-        sy += 2.0 * y;
-        n += 1.0;
-        sby += 2.0 * y * b;
-        sb += b;
-    }
-    let det = syy * n - sy * sy;
-    if det.abs() <= 1e-300 || !det.is_finite() {
-        return None;
-    }
-    let yc = (sby * n - sy * sb) / det;
-    let c = (syy * sb - sy * sby) / det;
-    let r2 = c + yc * yc;
-    (r2 > 0.0 && r2.is_finite()).then(|| (Vector::from([axis, mean + yc]), r2.sqrt()))
 }
 
 #[cfg(test)]
@@ -454,7 +405,7 @@ mod tests {
         for offset in [0.0, 0.25, 0.5] {
             let axis = 0.2 + offset * spacing;
             let contour = lattice_cap(theta, radius, spacing, axis);
-            let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
+            let c = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing)
                 .unwrap_or_else(|| panic!("no contact at {degrees}°"));
             length = length.max(100.0 * (c.wetted_length() / chord - 1.0).abs());
             for a in [c.angles.0, c.angles.1] {
@@ -500,10 +451,9 @@ mod tests {
             let theta = degrees.to_radians();
             let radius = sessile_cap_radius(theta);
             let contour = lattice_cap(theta, radius, spacing, 0.2);
-            let (left, right) =
-                floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-                    .map(|c| c.angles)
-                    .unwrap_or_else(|| panic!("no angles at {degrees}°"));
+            let (left, right) = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing)
+                .map(|c| c.angles)
+                .unwrap_or_else(|| panic!("no angles at {degrees}°"));
             println!(
                 "cap of {degrees}° (R = {radius:.4} m): measured {:.2}° / {:.2}°",
                 left.to_degrees(),
@@ -534,12 +484,12 @@ mod tests {
         }
         let inside: Vec<bool> = positions.iter().map(|&x| inside(x)).collect();
         let domain = crate::core::domain::Domain::new(Vector::zeros(), Vector::from([0.4, 0.12]));
-        super::super::contour::phase_contour(
+        crate::geometry2d::contour::phase_contour(
             &positions,
             &inside,
             &domain,
             spacing,
-            super::super::CONTOUR_RADIUS * spacing,
+            crate::geometry2d::contour::CONTOUR_RADIUS * spacing,
         )
     }
 
@@ -579,8 +529,8 @@ mod tests {
                 }
                 let contour =
                     lattice_shape(spacing, puddle(0.02, 0.38, height, degrees.to_radians()));
-                let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-                    .expect("a contact");
+                let c =
+                    floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing).expect("a contact");
                 let (left, right) = (c.angles.0.to_degrees(), c.angles.1.to_degrees());
                 println!("δr {spacing}, {degrees}° puddle {height} m high: {left:.1}° / {right:.1}°, wetted {:.4} m", c.wetted_length());
                 for measured in [left, right] {
@@ -606,8 +556,7 @@ mod tests {
         // 18.7°), and the contour's own wetted length; never NaN.
         let spacing = 0.004;
         let contour = lattice_shape(spacing, puddle(0.02, 0.38, 0.01, 30.0_f64.to_radians()));
-        let c = floor_contact(&contour, 0.0, super::super::CONTACT_ANGLE_SKIP * spacing)
-            .expect("a contact");
+        let c = floor_contact(&contour, 0.0, CONTACT_ANGLE_SKIP * spacing).expect("a contact");
         for angle in [c.angles.0, c.angles.1] {
             assert!(
                 angle.to_degrees() > 5.0 && angle.to_degrees() < 45.0,

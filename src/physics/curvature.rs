@@ -5,6 +5,7 @@
 
 use crate::core::kernel;
 use crate::core::math::{Real, Vector, DIM};
+use crate::geometry2d::circle;
 use crate::physics::frame::Geometry;
 
 /// The circle (or line) fitted through the interface around interface point
@@ -87,7 +88,7 @@ pub(crate) fn fit_circle(step: &Geometry, i: usize, mirrors: &[Mirror]) -> Optio
     if samples.len() < 6 {
         return None;
     }
-    let (a, centre) = crate::core::math::pratt_circle(&samples)?;
+    let circle::Fit { a, centre, .. } = circle::fit(&samples, circle::Normalisation::Pratt)?;
     let curvature = if a == 0.0 {
         0.0
     } else {

@@ -24,7 +24,7 @@ pub const TOLERANCE: Real = 0.8;
 
 /// Allowed gain for measuring the interface length, as a fraction of the
 /// surface energy: the contour's smoothing (its kernel radius,
-/// observables::CONTOUR_RADIUS) cuts corners, so a shape with corners (the
+/// geometry2d::contour::CONTOUR_RADIUS) cuts corners, so a shape with corners (the
 /// square droplet) starts with its length short, and its rounding off must
 /// not read as a gain.
 pub const SURFACE_ACCURACY: Real = 0.1;
@@ -123,12 +123,12 @@ pub fn measure(system: &System) -> Energy {
     let surface = match system.physics.surface_tension.filter(|s| s.sigma > 0.0) {
         Some(st) if c.count(DISPERSED) > 0 => {
             let inside: Vec<bool> = c.phase.iter().map(|&p| p == DISPERSED).collect();
-            let contour = crate::observables::contour::phase_contour(
+            let contour = crate::geometry2d::contour::phase_contour(
                 &c.position,
                 &inside,
                 system.domain,
                 spacing,
-                crate::observables::CONTOUR_RADIUS * spacing,
+                crate::geometry2d::contour::CONTOUR_RADIUS * spacing,
             );
             let wall = system
                 .physics
