@@ -52,6 +52,7 @@ validate: fmu .venv/ready
 	touch .venv/ready
 
 lint:
+	python3 scripts/module_graph.py
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --all-targets -- -D warnings
 

@@ -149,7 +149,7 @@ pub struct LineEnd {
 }
 
 /// The contact line's ends and when they were last seen: run state (it goes
-/// into the FMU's snapshot), since Eq. 13's speed is the line's, averaged
+/// into a saved state of the run), since Eq. 13's speed is the line's, averaged
 /// over time.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactLines {

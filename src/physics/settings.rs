@@ -1,4 +1,4 @@
-//! Physical and numerical settings of a run (what a scene or an FMU parameter sets).
+//! Physical and numerical settings of a run (what a scene sets).
 
 use crate::core::math::{Real, Vector};
 use crate::core::neighbours::NeighbourAlgorithm;
@@ -89,7 +89,8 @@ pub struct Numerics {
     pub viscous_stress: ViscousStress,
     /// Most points a run may seed (checked before anything is allocated).
     pub max_points: usize,
-    /// Most internal steps one communication step (fmi2DoStep) may take.
+    /// Most internal steps one communication step of a master may take (the
+    /// command line's `run` does not limit them).
     pub max_internal_steps: usize,
 }
 
@@ -258,7 +259,7 @@ pub struct Physics {
     pub fluids: [Fluid; 2],
     /// Gravitational acceleration g, m/s².
     pub gravity: Vector,
-    /// Extra body acceleration a(t), m/s² (an FMI input; constant in a scene).
+    /// Extra body acceleration a(t), m/s² (an input a master may drive; constant in a scene).
     pub body_acceleration: Vector,
     /// Surface tension, when the scene has it switched on.
     pub surface_tension: Option<SurfaceTension>,

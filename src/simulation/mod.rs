@@ -397,7 +397,7 @@ pub struct RunState {
     pub steps: u64,
     /// What the last step did.
     pub last_step: StepReport,
-    /// Extra body acceleration a(t) at that time, m/s² (an FMI input).
+    /// Extra body acceleration a(t) at that time, m/s² (an input a master may drive).
     pub body_acceleration: Vector,
     /// Work of the inputs so far, J/m (the energy budget's W).
     pub input_work: Real,
