@@ -63,7 +63,7 @@ max_time_step = 0.01
     assert!(last < after_first, "energy {last} from {after_first}");
 }
 
-/// The energy budget (src/energy.rs): a droplet at rest keeps within it for
+/// The energy budget (src/simulation/energy.rs): a droplet at rest keeps within it for
 /// a thousand steps; velocities that no source supplied are refused with an
 /// error that names the cause, and the same run is fine again without them.
 #[test]

@@ -19,7 +19,7 @@ def static_droplet(spacings, ratio):
                         f"stopped at t = {reached:.3f} s (fmi2Discard) |")
             continue
         # The conforming rings carry the disc's area to within a point
-        # (src/scene.rs tests); the contour's area is smoothed low by ~0.7 %.
+        # (src/scene/mod.rs tests); the contour's area is smoothed low by ~0.7 %.
         radius = 0.25
         late = result["time"] >= 0.5
         jump = result["fluid2.pressure_jump"][late].mean()
