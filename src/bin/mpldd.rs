@@ -3,12 +3,13 @@
 //! ```text
 //! mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
 //!     (output.vtk_dir / output.vtk_interval: ParaView files as the FMU writes them)
-//! mpldd profile <scene.toml> [--steps N] [--set name=value]...
+//! mpldd profile <scene.toml> [--steps N] [--set name=value]... [--csv out.csv]
 //! mpldd pack <scene.toml> [-o scene.fmu] [--library libmpldd.so]
 //! ```
 //!
 //! `profile` takes five warm-up steps, then `N` steps (20 by default), and
-//! prints point-steps per second, peak memory per point and each stage's share.
+//! prints point-steps per second, peak memory per point and each stage's share
+//! (with `--csv`, also as one row of a table, for scripts/perf.py).
 
 use mpldd::observables::Observables;
 use mpldd::scene::variables::{scene_variables, Role, Variable};
@@ -20,7 +21,7 @@ use std::time::Instant;
 
 const USAGE: &str =
     "usage: mpldd run <scene.toml> [--until T] [--set name=value]... [--csv out.csv] [--quiet]
-       mpldd profile <scene.toml> [--steps N] [--set name=value]...
+       mpldd profile <scene.toml> [--steps N] [--set name=value]... [--csv out.csv]
        mpldd pack <scene.toml> [-o scene.fmu] [--library libmpldd.so]";
 
 struct RunArgs {
@@ -103,8 +104,9 @@ fn peak_memory() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// Runs `steps` steps after five warm-up steps and prints where the time goes.
-fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
+/// Runs `steps` steps after five warm-up steps and prints where the time
+/// goes; with `csv`, writes the same as a header and one row there.
+fn profile(scene: &Scene, steps: usize, csv: Option<&PathBuf>) -> Result<(), String> {
     let before = peak_memory().unwrap_or(0.0);
     let mut sim = scene.try_build().map_err(|e| e.to_string())?;
     let n = sim.cloud.len();
@@ -114,12 +116,14 @@ fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
     let mut total = mpldd::simulation::StageTimings::default();
     let mut iterations = 0usize;
     let mut viscous_iterations = 0usize;
+    let mut setups = 0usize;
     let started = Instant::now();
     for _ in 0..steps.max(1) {
         let report = sim.step(f64::INFINITY).map_err(|e| e.to_string())?;
         total.accumulate(&report.timings);
         iterations += report.ppe_iterations;
         viscous_iterations += report.viscous_iterations;
+        setups += usize::from(report.ppe_setup);
     }
     let wall = started.elapsed().as_secs_f64();
     let memory = peak_memory().map(|m| (m - before).max(0.0) / n as f64);
@@ -135,13 +139,17 @@ fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
         "{:.3e} point-steps/s ({:.2} ms per step), threads {}",
         (n * steps) as f64 / wall,
         1e3 * wall / steps as f64,
-        rayon::current_num_threads()
+        sim.install(|_| rayon::current_num_threads())
     );
     if let Some(m) = memory {
         println!("peak memory {:.0} bytes per point", m);
     }
+    println!(
+        "multigrid hierarchy built in {setups} of {steps} steps, {:.3} ms per setup",
+        1e3 * total.pressure_setup / setups.max(1) as f64
+    );
     let t = total.total().max(1e-12);
-    for (name, v) in [
+    let stages = [
         ("neighbours", total.neighbours),
         ("operators", total.operators),
         ("interface", total.interface),
@@ -149,12 +157,49 @@ fn profile(scene: &Scene, steps: usize) -> Result<(), String> {
         ("pressure", total.pressure),
         ("correction", total.correction),
         ("shifting", total.shifting),
-    ] {
+    ];
+    for (name, v) in stages {
         println!(
             "  {name:<11} {:6.1} %  {:8.3} ms/step",
             100.0 * v / t,
             1e3 * v / steps as f64
         );
+    }
+    if let Some(path) = csv {
+        let per_step = |v: f64| format!("{:.6}", 1e3 * v / steps as f64);
+        let mut header = vec![
+            "points",
+            "boundary_points",
+            "steps",
+            "threads",
+            "point_steps_per_s",
+            "ms_per_step",
+            "ppe_iterations",
+            "viscous_iterations",
+            "setups",
+            "setup_ms",
+            "peak_bytes_per_point",
+            "ppe_nonzeros",
+        ];
+        let mut row = vec![
+            n.to_string(),
+            sim.last_step.boundary_points.to_string(),
+            steps.to_string(),
+            sim.install(|_| rayon::current_num_threads()).to_string(),
+            format!("{:.1}", (n * steps) as f64 / wall),
+            format!("{:.4}", 1e3 * wall / steps as f64),
+            format!("{:.3}", iterations as f64 / steps as f64),
+            format!("{:.3}", viscous_iterations as f64 / steps as f64),
+            setups.to_string(),
+            format!("{:.4}", 1e3 * total.pressure_setup / setups.max(1) as f64),
+            memory.map_or("".into(), |m| format!("{m:.0}")),
+            sim.pressure_system().0.values.len().to_string(),
+        ];
+        let names: Vec<String> = stages.iter().map(|(s, _)| format!("{s}_ms")).collect();
+        header.extend(names.iter().map(String::as_str));
+        row.extend(stages.iter().map(|&(_, v)| per_step(v)));
+        std::fs::write(path, format!("{}\n{}\n", header.join(","), row.join(",")))
+            .map_err(|e| format!("--csv {}: {e}", path.display()))?;
     }
     Ok(())
 }
@@ -165,7 +210,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         .set_all(args.sets.iter().map(|(n, v)| (n.as_str(), v.as_str())))
         .map_err(|e| e.to_string())?;
     if args.profile {
-        return profile(&scene, args.steps);
+        return profile(&scene, args.steps, args.csv.as_ref());
     }
     let stop = args.until.unwrap_or(scene.experiment.stop_time);
     if !(stop > 0.0 && stop.is_finite()) {
@@ -239,7 +284,7 @@ fn run(args: RunArgs) -> Result<(), String> {
         sim.advance_to(target, |s| {
             if !quiet && last_report.elapsed().as_secs_f64() > 1.0 {
                 let rate = s.steps as f64 * s.cloud.len() as f64 / started.elapsed().as_secs_f64();
-                eprint!("\rt = {:.4} / {stop} s  steps {}  Δt {:.2e} s  PPE it {}  {:.2e} point-steps/s   ", s.time, s.steps, s.last_step.dt, s.last_step.ppe_iterations, rate);
+                eprint!("\rt = {:.4} / {stop} s  steps {}  Δt {:.2e} s ({})  PPE it {}  {:.2e} point-steps/s   ", s.time, s.steps, s.last_step.dt, s.last_step.limit.describe(), s.last_step.ppe_iterations, rate);
                 last_report = Instant::now();
             }
             if let Some(series) = vtk.as_mut() {

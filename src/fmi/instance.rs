@@ -705,9 +705,11 @@ impl Instance {
                 let run = self.run.as_mut().expect("run");
                 run.observables = observables;
                 let message = format!(
-                    "{F}: t = {end:.6e} s after {} internal steps (last dt {:.3e} s, {} pressure iterations)",
+                    "{F}: t = {end:.6e} s after {} internal steps (last dt {:.3e} s, set by {}; \
+                     {} pressure iterations)",
                     run.observables.steps - steps_before,
                     run.observables.dt,
+                    run.observables.dt_limit.describe(),
                     run.observables.ppe_iterations
                 );
                 self.log(Category::Solver, Status::Ok, &message);

@@ -1,5 +1,6 @@
 //! BiCGSTAB on rayon, and its preconditioners (Jacobi, block ILU(0), multigrid).
 
+use crate::numerics::multigrid::Multigrid;
 use crate::numerics::sparse::merge_row;
 pub use crate::numerics::sparse::CsrMatrix;
 
@@ -38,7 +39,8 @@ pub struct Preconditioner {
     pub kind: PreconditionerKind,
     inverse_diagonal: Vec<Real>,
     blocks: Vec<IluBlock>,
-    multigrid: crate::numerics::multigrid::Multigrid,
+    /// The multigrid hierarchy, when that is the kind.
+    pub multigrid: Multigrid,
 }
 
 /// ILU(0) factors of the diagonal block of rows [start, end).
@@ -207,7 +209,7 @@ pub struct BiCgStab {
     t: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
-    /// The preconditioner, refactored for each solve.
+    /// The preconditioner.
     pub preconditioner: Preconditioner,
 }
 
@@ -229,15 +231,35 @@ impl BiCgStab {
     /// Frees the work vectors and the preconditioner's storage (they are
     /// rebuilt by the next solve), so that solves taken in turn do not hold
     /// their memory at the same time.
+    /// The multigrid hierarchy is kept, for [`Multigrid::reuse`].
     pub fn release(&mut self) {
         let kind = self.preconditioner.kind;
+        let mut multigrid = std::mem::take(&mut self.preconditioner.multigrid);
+        multigrid.release_work();
         *self = BiCgStab::default();
         self.preconditioner.kind = kind;
+        self.preconditioner.multigrid = multigrid;
     }
 
     /// Solves A x = b from the initial guess in `x`, to ‖b − Ax‖ ≤ tolerance·‖b‖
-    /// (or ≤ tolerance·`scale` when b is zero), with a Jacobi preconditioner.
+    /// (or ≤ tolerance·`scale` when b is zero), with the preconditioner
+    /// factored for `a` here.
     pub fn solve(
+        &mut self,
+        a: &CsrMatrix,
+        b: &[Real],
+        x: &mut [Real],
+        tolerance: Real,
+        scale: Real,
+        max_iterations: usize,
+    ) -> SolveReport {
+        self.preconditioner.factor(a);
+        self.solve_prepared(a, b, x, tolerance, scale, max_iterations)
+    }
+
+    /// As [`BiCgStab::solve`], with the preconditioner as the caller prepared
+    /// it for `a` (factored, or a multigrid hierarchy reused).
+    pub fn solve_prepared(
         &mut self,
         a: &CsrMatrix,
         b: &[Real],
@@ -260,7 +282,6 @@ impl BiCgStab {
             v.clear();
             v.resize(n, 0.0);
         }
-        self.preconditioner.factor(a);
 
         let b_norm = dot(b, b).sqrt();
         let reference = if b_norm > 0.0 {

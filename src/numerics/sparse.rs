@@ -18,7 +18,7 @@ pub(crate) fn merge_row(mut row: Vec<(u32, Real)>) -> Vec<(u32, Real)> {
 }
 
 /// A square sparse matrix in compressed-sparse-row form.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CsrMatrix {
     /// Row starts, one per row plus one.
     pub offsets: Vec<u32>,

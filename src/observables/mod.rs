@@ -61,6 +61,8 @@ pub struct Observables {
     pub ppe_iterations: usize,
     /// Last internal step, s.
     pub dt: Real,
+    /// Which limit set it.
+    pub dt_limit: crate::simulation::time_step::TimeStepLimits,
     /// Length of floor that the droplet (fluid 2's largest region) wets,
     /// between the feet of its ends' circles, m: 0 where it is off the floor.
     pub wetted_length: Real,
@@ -126,6 +128,7 @@ impl Observables {
         o.points = cloud.len();
         o.ppe_iterations = simulation.last_step.ppe_iterations;
         o.dt = simulation.last_step.dt;
+        o.dt_limit = simulation.last_step.limit;
         o.pressure_jump = Real::NAN;
         o
     }

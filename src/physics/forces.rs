@@ -61,6 +61,14 @@ pub fn prediction_terms(physics: &Physics, numerics: &Numerics) -> Vec<Box<dyn F
             acceleration: Vec::new(),
         }),
         ViscosityScheme::Implicit => Box::new(ImplicitViscosity::new(numerics)),
+        ViscosityScheme::Auto => Box::new(EitherViscosity {
+            explicit: ExplicitViscosity {
+                mean: numerics.viscosity_mean,
+                acceleration: Vec::new(),
+            },
+            implicit: ImplicitViscosity::new(numerics),
+            explicit_limit: viscosity::explicit_time_step_limit(physics, numerics),
+        }),
     });
     // The viscous stress's (∇u)ᵀ∇μ part, where the viscosity jumps.
     if numerics.viscous_stress == ViscousStress::Full
@@ -138,6 +146,31 @@ impl ForceTerm for ImplicitViscosity {
             Err(NotConverged {
                 residual: report.relative_residual,
             })
+        }
+    }
+}
+
+/// Forward-Euler viscosity where the step is within its limit, backward
+/// Euler where it is longer ([`ViscosityScheme::Auto`]).
+struct EitherViscosity {
+    explicit: ExplicitViscosity,
+    implicit: ImplicitViscosity,
+    /// The explicit scheme's stable step, s.
+    explicit_limit: Real,
+}
+
+impl ForceTerm for EitherViscosity {
+    fn predict(
+        &mut self,
+        frame: &Frame,
+        sources: &Sources,
+        matrix: &mut CsrMatrix,
+        predicted: &mut [Vector],
+    ) -> Result<usize, NotConverged> {
+        if frame.dt <= self.explicit_limit {
+            self.explicit.predict(frame, sources, matrix, predicted)
+        } else {
+            self.implicit.predict(frame, sources, matrix, predicted)
         }
     }
 }

@@ -23,7 +23,8 @@ use crate::core::math::{Matrix, Real, Vector};
 use crate::core::neighbours::Neighbours;
 use crate::core::operators::renormalisation_tensor;
 use crate::core::points::{fluid_index, PointCloud, DISPERSED};
-use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
+use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, PreconditionerKind, SolveReport};
+use crate::numerics::multigrid::Hierarchy;
 use crate::physics::boundary::fill_pressure_offsets;
 use crate::physics::frame::Frame;
 use crate::physics::interface::{density_of, phase_of};
@@ -33,10 +34,51 @@ use crate::physics::settings::{
 use crate::physics::surface_tension::InterfaceTension;
 use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Weight of the pull towards the previous pressure that fixes the pressure
 /// level, relative to the mean diagonal of the pressure matrix.
 pub const LEVEL_PULL: Real = 1e-8;
+
+/// A multigrid setup costs about as much as this many iterations of the
+/// pressure solve (`ppe_lab`-style timing on the rising bubble at 2·10⁴ and
+/// 2·10⁵ points: 5–7), so a hierarchy is kept until the iterations it costs
+/// beyond the fewest it has needed add up to as many.
+pub const REBUILD_AFTER_EXTRA_ITERATIONS: usize = 6;
+
+/// The multigrid hierarchy of the pressure solve and when to build it anew.
+/// Part of a run's state, so that a restored run repeats its steps bit for bit.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HierarchyReuse {
+    hierarchy: Option<Arc<Hierarchy>>,
+    /// The fewest iterations a solve with it has taken.
+    fewest_iterations: usize,
+    /// Iterations beyond `fewest_iterations`, summed over the later solves.
+    extra_iterations: usize,
+}
+
+impl HierarchyReuse {
+    /// The hierarchy to reuse for a matrix of `rows` rows, if any is due.
+    fn reusable(&self, rows: usize) -> Option<&Arc<Hierarchy>> {
+        self.hierarchy
+            .as_ref()
+            .filter(|h| h.fine_rows() == rows)
+            .filter(|_| self.extra_iterations < REBUILD_AFTER_EXTRA_ITERATIONS)
+    }
+
+    fn built(&mut self, hierarchy: Arc<Hierarchy>, iterations: usize) {
+        *self = HierarchyReuse {
+            hierarchy: Some(hierarchy),
+            fewest_iterations: iterations,
+            extra_iterations: 0,
+        };
+    }
+
+    fn reused(&mut self, iterations: usize) {
+        self.fewest_iterations = self.fewest_iterations.min(iterations);
+        self.extra_iterations += iterations - self.fewest_iterations;
+    }
+}
 
 /// Assembles and solves the pressure equation; keeps its storage between
 /// steps (the matrix buffer is the caller's, shared with the implicit
@@ -48,6 +90,10 @@ pub struct PressureSolver {
     /// q_b of each boundary point this step (p_b = p_s + q_b), Pa.
     boundary_offset: Vec<Real>,
     solver: BiCgStab,
+    /// The multigrid hierarchy kept between solves.
+    pub hierarchy: HierarchyReuse,
+    /// Wall time of the last solve's multigrid setup, s (0 when it reused one).
+    pub last_setup_time: Real,
 }
 
 /// The right-hand side of one pressure solve besides the frame.
@@ -94,11 +140,14 @@ impl PressureSolver {
         }
         fill_pressure_offsets(boundary, &cloud.density, &body, &mut self.boundary_offset);
         self.assemble(frame, matrix, sources, numerics.pressure_mean);
-        self.solution.clear();
-        self.solution.extend_from_slice(&cloud.pressure);
-        if let Some(surface) = surface {
-            surface.apply_guess(neighbours, cloud, &mut self.solution);
-        }
+        let guess = |solution: &mut Vec<Real>| {
+            solution.clear();
+            solution.extend_from_slice(&cloud.pressure);
+            if let Some(surface) = surface {
+                surface.apply_guess(neighbours, cloud, solution);
+            }
+        };
+        guess(&mut self.solution);
         // Scale for an all-zero right-hand side: the pressure differences present.
         let p_max = cloud.pressure.iter().map(|p| p.abs()).fold(0.0, Real::max);
         let q_max = self
@@ -108,15 +157,16 @@ impl PressureSolver {
             .fold(0.0, Real::max);
         let scale = matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
             * (p_max + q_max).max(1e-30);
-        let report = self.solver.solve(
-            matrix,
-            &self.rhs,
-            &mut self.solution,
-            numerics.ppe_tolerance,
-            scale,
-            numerics.ppe_max_iterations,
-        );
-        let mut report = report;
+        let mut report = self.solve_with_hierarchy(matrix, scale, numerics, true);
+        if !report.converged && self.last_setup_time == 0.0 {
+            // A hierarchy of earlier steps that no longer serves: build it anew.
+            guess(&mut self.solution);
+            let again = self.solve_with_hierarchy(matrix, scale, numerics, false);
+            report = SolveReport {
+                iterations: report.iterations + again.iterations,
+                ..again
+            };
+        }
         // Starting from p = 0 (rest), the pull towards the previous pressure is
         // felt at the level ε·p: solve once more, pulling towards the first solution.
         if report.converged && cloud.pressure.iter().all(|&p| p == 0.0) {
@@ -125,7 +175,7 @@ impl PressureSolver {
             for i in 0..n {
                 self.rhs[i] += pull * self.solution[i];
             }
-            let second = self.solver.solve(
+            let second = self.solver.solve_prepared(
                 matrix,
                 &self.rhs,
                 &mut self.solution,
@@ -152,6 +202,51 @@ impl PressureSolver {
             self.solution.iter_mut().for_each(|s| *s -= shift);
         }
         report
+    }
+
+    /// One solve from `self.solution`, with the kept multigrid hierarchy
+    /// where `reuse` allows and one is due, else with a new one.
+    fn solve_with_hierarchy(
+        &mut self,
+        matrix: &CsrMatrix,
+        scale: Real,
+        numerics: &Numerics,
+        reuse: bool,
+    ) -> SolveReport {
+        let preconditioner = &mut self.solver.preconditioner;
+        let multigrid = preconditioner.kind == PreconditionerKind::Multigrid;
+        let reusable = (reuse && multigrid)
+            .then(|| self.hierarchy.reusable(matrix.rows()))
+            .flatten();
+        let reused = reusable.is_some_and(|h| preconditioner.multigrid.reuse(matrix, h));
+        self.last_setup_time = 0.0;
+        if !reused {
+            let start = std::time::Instant::now();
+            preconditioner.factor(matrix);
+            self.last_setup_time = start.elapsed().as_secs_f64().max(Real::MIN_POSITIVE);
+        }
+        let report = self.solver.solve_prepared(
+            matrix,
+            &self.rhs,
+            &mut self.solution,
+            numerics.ppe_tolerance,
+            scale,
+            numerics.ppe_max_iterations,
+        );
+        if multigrid {
+            if reused {
+                self.hierarchy.reused(report.iterations);
+            } else {
+                let built = Arc::clone(self.solver.preconditioner.multigrid.hierarchy());
+                self.hierarchy.built(built, report.iterations);
+            }
+        }
+        report
+    }
+
+    /// The right-hand side of the last solve.
+    pub fn rhs(&self) -> &[Real] {
+        &self.rhs
     }
 
     /// Writes the pressure of the last converged solve to `pressure`, Pa.
@@ -407,3 +502,29 @@ impl<'a> SurfaceTerms<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hierarchy_is_kept_until_its_extra_iterations_pay_for_a_setup() {
+        let mut reuse = HierarchyReuse::default();
+        assert!(reuse.reusable(10).is_none(), "none built yet");
+        reuse.built(Arc::new(Hierarchy::default()), 9);
+        // Hierarchy::default() was built for 0 rows.
+        assert!(reuse.reusable(10).is_none(), "other rows");
+        assert!(reuse.reusable(0).is_some());
+        // Fewer iterations lower the mark; then each solve above it adds up.
+        for iterations in [5, 6, 5, 7, 6] {
+            assert!(reuse.reusable(0).is_some());
+            reuse.reused(iterations);
+        }
+        // 0 + 1 + 0 + 2 + 1 = 4 extra iterations: still kept.
+        assert!(reuse.reusable(0).is_some());
+        reuse.reused(7);
+        assert_eq!(reuse.extra_iterations, REBUILD_AFTER_EXTRA_ITERATIONS);
+        assert!(reuse.reusable(0).is_none(), "due for a new one");
+    }
+}
+

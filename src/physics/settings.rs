@@ -12,6 +12,10 @@ pub enum ViscosityScheme {
     Explicit,
     /// Backward Euler, one linear solve per velocity component; no viscous Δt limit.
     Implicit,
+    /// Forward Euler in the steps the viscous limit allows, backward Euler in
+    /// those it would shorten: Δt is never limited by viscosity, and a step
+    /// pays for the solves only where they lengthen it.
+    Auto,
 }
 
 /// How the coefficient of a flux term is averaged between two points of

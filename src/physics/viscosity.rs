@@ -8,7 +8,7 @@ use crate::numerics::linear_solver::{BiCgStab, CsrMatrix, SolveReport};
 use crate::physics::boundary::velocity_map;
 use crate::physics::frame::Frame;
 use crate::physics::interface::own_point;
-use crate::physics::settings::{InterfaceMean, Numerics};
+use crate::physics::settings::{InterfaceMean, Numerics, Physics};
 use crate::physics::walls::{BoundaryPoint, Walls};
 use rayon::prelude::*;
 
@@ -85,6 +85,21 @@ pub fn add_transposed_stress(
         let scale = (STIFFNESS_LIMIT / stiffness).min(1.0);
         *u += scale * dt * grad_u.transpose() * grad_mu / mean_density;
     });
+}
+
+/// The explicit scheme's stable step, Δt ≤ viscous_number·δr²/max(μ/ρ), s
+/// (infinite for inviscid fluids).
+pub fn explicit_time_step_limit(physics: &Physics, numerics: &Numerics) -> Real {
+    let kinematic = physics
+        .fluids
+        .iter()
+        .map(|f| f.viscosity / f.density)
+        .fold(0.0, Real::max);
+    if kinematic > 0.0 {
+        numerics.viscous_number * numerics.particle_spacing.powi(2) / kinematic
+    } else {
+        Real::INFINITY
+    }
 }
 
 /// Backward-Euler viscosity: (I − Δt/ρ ∇·(μ∇))u* = uⁿ + Δt (g + a), one solve per component.

@@ -257,7 +257,7 @@ pub struct NumericsSpec {
     pub viscous_number: Option<Real>,
     /// Largest internal step, s.
     pub max_time_step: Option<Real>,
-    /// "explicit" or "implicit".
+    /// "auto", "explicit" or "implicit".
     pub viscosity: Option<crate::physics::settings::ViscosityScheme>,
     /// "ldd" (as printed) or "corrected".
     pub laplacian: Option<crate::core::operators::LaplacianKind>,
@@ -1318,7 +1318,10 @@ mod variable_tests {
                 Variable::SurfaceTensionInitialGuess,
                 &["young_laplace", "printed", "none"],
             ),
-            (Variable::NumericsViscosity, &["explicit", "implicit"]),
+            (
+                Variable::NumericsViscosity,
+                &["explicit", "implicit", "auto"],
+            ),
             (Variable::NumericsLaplacian, &["corrected", "ldd"]),
             (Variable::NumericsSeeding, &["lattice", "conforming"]),
             (Variable::NumericsViscousStress, &["full", "laplacian"]),

@@ -180,6 +180,7 @@ impl Variable {
             V::SolverPoints => o.points as Real,
             V::SolverPpeIterations => o.ppe_iterations as Real,
             V::SolverDt => o.dt,
+            V::SolverDtLimit => o.dt_limit.code() as Real,
             _ => return None,
         })
     }

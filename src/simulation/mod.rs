@@ -163,6 +163,8 @@ pub struct StepReport {
     pub dt: Real,
     /// Pressure-solve iterations.
     pub ppe_iterations: usize,
+    /// Whether the pressure solve built its multigrid hierarchy anew.
+    pub ppe_setup: bool,
     /// Relative residual of the pressure solve.
     pub ppe_residual: Real,
     /// Iterations of the implicit viscous solves (0 when explicit).
@@ -190,6 +192,8 @@ pub struct StageTimings {
     pub prediction: Real,
     /// Pressure equation: assembly and solve.
     pub pressure: Real,
+    /// The multigrid setup, a part of `pressure` (not added to the total).
+    pub pressure_setup: Real,
     /// Velocity correction and move.
     pub correction: Real,
     /// Particle shifting and checks.
@@ -215,6 +219,7 @@ impl StageTimings {
         self.interface += other.interface;
         self.prediction += other.prediction;
         self.pressure += other.pressure;
+        self.pressure_setup += other.pressure_setup;
         self.correction += other.correction;
         self.shifting += other.shifting;
     }
@@ -405,6 +410,8 @@ pub struct RunState {
     pub volume_reference: Option<crate::physics::volume::Reference>,
     /// The contact line's ends and their speeds.
     pub contact_lines: crate::physics::contact_angle::ContactLines,
+    /// The pressure solve's multigrid hierarchy, kept between steps.
+    pub pressure_hierarchy: pressure::HierarchyReuse,
 }
 
 /// The run's own worker threads. Dropping it ends them and waits until each
@@ -526,6 +533,7 @@ impl Simulation {
             input_work: self.input_work,
             volume_reference: self.volume_reference,
             contact_lines: self.contact_lines.clone(),
+            pressure_hierarchy: self.dynamics.pressure.hierarchy.clone(),
         }
     }
 
@@ -544,6 +552,7 @@ impl Simulation {
         self.input_work = state.input_work;
         self.volume_reference = state.volume_reference;
         self.contact_lines = state.contact_lines;
+        self.dynamics.pressure.hierarchy = state.pressure_hierarchy;
     }
 
     /// Support radius r_s, m.
@@ -570,6 +579,13 @@ impl Simulation {
     /// The boundary points of the last step.
     pub fn boundary_points(&self) -> &[BoundaryPoint] {
         &self.geometry.boundary
+    }
+
+    /// The last step's pressure system: its matrix and right-hand side (the
+    /// warm start was the pressure before that step). For benchmarks and
+    /// studies of the solve.
+    pub fn pressure_system(&self) -> (&CsrMatrix, &[Real]) {
+        (&self.dynamics.matrix, self.dynamics.pressure.rhs())
     }
 
     /// Advances to exactly `end_time`, sub-stepping with the adaptive Δt.
@@ -677,6 +693,7 @@ impl Simulation {
         // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
         let solve = self.solve_pressure(dt, body, courant_dt, start_time)?;
         timings.pressure = clock.lap();
+        timings.pressure_setup = self.dynamics.pressure.last_setup_time;
 
         // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
         self.correct_and_move(dt);
@@ -690,6 +707,7 @@ impl Simulation {
             timings,
             dt,
             ppe_iterations: solve.iterations,
+            ppe_setup: self.dynamics.pressure.last_setup_time > 0.0,
             ppe_residual: solve.relative_residual,
             viscous_iterations,
             boundary_points: self.geometry.boundary.len(),

@@ -13,7 +13,7 @@ pub enum TimeStepLimits {
     Courant,
     /// Δt ≤ 0.25 √(δr / |g + a|).
     BodyForce,
-    /// Δt ≤ viscous_number·δr²·ρ/μ (explicit viscosity).
+    /// Δt ≤ viscous_number·δr²·ρ/μ (the explicit viscosity scheme only).
     Viscous,
     /// Δt ≤ √(ρ_min δr³ / (2πσ)) (capillary waves; scenes with surface tension).
     Capillary,
@@ -21,6 +21,32 @@ pub enum TimeStepLimits {
     Maximum,
     /// The time left to the requested end time.
     CommunicationPoint,
+}
+
+impl TimeStepLimits {
+    /// The number that output `solver.dt_limit` gives it.
+    pub fn code(self) -> i64 {
+        match self {
+            TimeStepLimits::Courant => 1,
+            TimeStepLimits::BodyForce => 2,
+            TimeStepLimits::Viscous => 3,
+            TimeStepLimits::Capillary => 4,
+            TimeStepLimits::Maximum => 5,
+            TimeStepLimits::CommunicationPoint => 6,
+        }
+    }
+
+    /// Its name in log lines.
+    pub fn describe(self) -> &'static str {
+        match self {
+            TimeStepLimits::Courant => "the Courant number",
+            TimeStepLimits::BodyForce => "the body force",
+            TimeStepLimits::Viscous => "explicit viscosity",
+            TimeStepLimits::Capillary => "capillary waves",
+            TimeStepLimits::Maximum => "numerics.max_time_step",
+            TimeStepLimits::CommunicationPoint => "the communication point",
+        }
+    }
 }
 
 /// The largest stable Δt, s, the limit that sets it, and the Courant step
@@ -53,17 +79,10 @@ pub fn limits(
         consider(0.25 * (spacing / body).sqrt(), TimeStepLimits::BodyForce);
     }
     if numerics.viscosity == ViscosityScheme::Explicit {
-        let kinematic = physics
-            .fluids
-            .iter()
-            .map(|f| f.viscosity / f.density)
-            .fold(0.0, Real::max);
-        if kinematic > 0.0 {
-            consider(
-                numerics.viscous_number * spacing * spacing / kinematic,
-                TimeStepLimits::Viscous,
-            );
-        }
+        consider(
+            crate::physics::viscosity::explicit_time_step_limit(physics, numerics),
+            TimeStepLimits::Viscous,
+        );
     }
     if let Some(st) = physics.surface_tension.filter(|s| s.sigma > 0.0) {
         // Brackbill's limit with the mean density (docs/method.md, "Time
