@@ -506,9 +506,7 @@ mod tests {
     /// (a nonzero mean), as the discrete pressure equation's small
     /// incompatibility gives.
     fn incompatible_rhs(n: usize) -> Vec<Real> {
-        (0..n)
-            .map(|i| (i as Real * 0.37).sin() + 1e-3)
-            .collect()
+        (0..n).map(|i| (i as Real * 0.37).sin() + 1e-3).collect()
     }
 
     #[test]
@@ -541,11 +539,17 @@ mod tests {
         let mut y = vec![0.0; a.rows()];
         let reused = solver.solve_prepared(&changed, &b, &mut y, 1e-6, 1.0, 200);
         assert!(reused.converged, "{reused:?}");
-        assert!(reused.iterations <= 2 * own.iterations, "{reused:?} vs {own:?}");
+        assert!(
+            reused.iterations <= 2 * own.iterations,
+            "{reused:?} vs {own:?}"
+        );
         // A matrix of other rows is refused, and the hierarchy kept.
         let other = neumann_grid(40, 1e-8, 1.0);
         assert!(!solver.preconditioner.multigrid.reuse(&other, &kept));
-        assert!(Arc::ptr_eq(solver.preconditioner.multigrid.hierarchy(), &kept));
+        assert!(Arc::ptr_eq(
+            solver.preconditioner.multigrid.hierarchy(),
+            &kept
+        ));
     }
 
     #[test]

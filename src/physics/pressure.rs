@@ -527,4 +527,3 @@ mod tests {
         assert!(reuse.reusable(0).is_none(), "due for a new one");
     }
 }
-
