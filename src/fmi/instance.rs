@@ -705,7 +705,7 @@ impl Instance {
                 let run = self.run.as_mut().expect("run");
                 run.observables = observables;
                 let message = format!(
-                    "{F}: t = {end:.6e} s after {} internal steps (last dt {:.3e} s, set by {}; \
+                    "{F}: t = {end:.6e} s after {} internal steps (last dt {:.3e} s, steps bounded by {}; \
                      {} pressure iterations)",
                     run.observables.steps - steps_before,
                     run.observables.dt,

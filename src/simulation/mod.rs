@@ -173,7 +173,8 @@ pub struct StepReport {
     pub boundary_points: usize,
     /// Points whose moment matrix needed regularisation.
     pub regularised: usize,
-    /// Which limit set Δt.
+    /// Which limit bounds Δt (a step shortened to land on the requested
+    /// time keeps the limit it was shortened from).
     pub limit: TimeStepLimits,
     /// Wall time of each stage, s.
     pub timings: StageTimings,
@@ -819,7 +820,9 @@ impl Simulation {
         start_time: Real,
     ) -> Result<(Real, TimeStepLimits, Real), SolverError> {
         let spacing = self.numerics.particle_spacing;
-        let (natural_dt, mut limit, courant_dt) =
+        // A step shortened to land on the requested time keeps the limit it
+        // was shortened from: that is what bounds the run's steps.
+        let (natural_dt, limit, courant_dt) =
             time_step::limits(&self.cloud, &self.physics, &self.numerics);
         let mut dt = natural_dt;
         let dt_limit = if split_last && natural_dt < dt_limit && dt_limit < 2.0 * natural_dt {
@@ -829,7 +832,6 @@ impl Simulation {
         };
         if dt_limit < dt {
             dt = dt_limit;
-            limit = TimeStepLimits::CommunicationPoint;
         }
         if dt.is_nan()
             || dt <= 1e-14 * spacing.max(1e-300)

@@ -1,4 +1,5 @@
-//! The adaptive time step: Δt = min(CFL, body force, viscous, capillary, next communication point).
+//! The adaptive time step: Δt = min(CFL, body force, viscous, capillary, largest step),
+//! shortened to land on the next requested time.
 
 use crate::core::math::Real;
 use crate::core::points::PointCloud;
@@ -19,8 +20,6 @@ pub enum TimeStepLimits {
     Capillary,
     /// The configured largest step.
     Maximum,
-    /// The time left to the requested end time.
-    CommunicationPoint,
 }
 
 impl TimeStepLimits {
@@ -32,7 +31,6 @@ impl TimeStepLimits {
             TimeStepLimits::Viscous => 3,
             TimeStepLimits::Capillary => 4,
             TimeStepLimits::Maximum => 5,
-            TimeStepLimits::CommunicationPoint => 6,
         }
     }
 
@@ -44,7 +42,6 @@ impl TimeStepLimits {
             TimeStepLimits::Viscous => "explicit viscosity",
             TimeStepLimits::Capillary => "capillary waves",
             TimeStepLimits::Maximum => "numerics.max_time_step",
-            TimeStepLimits::CommunicationPoint => "the communication point",
         }
     }
 }

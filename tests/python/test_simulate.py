@@ -177,3 +177,25 @@ def test_a_long_communication_step_is_sub_stepped():
     assert steps > 10 and dt < 0.1
     assert math.isfinite(unit.get(["fluid2.centroid_y"])[0])
     unit.free(unload=False)
+
+
+def test_the_limit_that_set_the_step_is_an_output():
+    # 1 Courant, 2 body force, 3 explicit viscosity, 4 capillary,
+    # 5 numerics.max_time_step (docs/fmu.md).
+    free = simulate_fmu(fmu_path("falling_blob"), stop_time=0.1, output_interval=0.01,
+                        start_values=runnable("falling_blob"))
+    assert set(free["solver.dt_limit"][1:]) <= {1, 2, 3}
+    capped = simulate_fmu(fmu_path("falling_blob"), stop_time=0.1, output_interval=0.01,
+                          start_values={**runnable("falling_blob"),
+                                        "numerics.max_time_step": 3e-4})
+    limits = set(capped["solver.dt_limit"][1:])
+    assert limits == {5}, limits
+    # The explicit scheme's limit binds in the falling blob at this spacing;
+    # `auto` takes the implicit scheme where it would, so it never reads 3.
+    explicit, auto = (simulate_fmu(fmu_path("falling_blob"), stop_time=0.3, output_interval=0.1,
+                                   start_values={**runnable("falling_blob"),
+                                                 "numerics.viscosity": scheme})
+                      for scheme in ("explicit", "auto"))
+    assert 3 in set(explicit["solver.dt_limit"][1:])
+    assert 3 not in set(auto["solver.dt_limit"][1:])
+    assert auto["solver.steps"][-1] < explicit["solver.steps"][-1]
