@@ -11,7 +11,7 @@ RUSTFLAGS := $(strip $(filter-out $(REMAP),$(RUSTFLAGS)) $(REMAP))
 export RUSTFLAGS
 PYTHON := .venv/bin/python
 
-.PHONY: all build fmu test test-rust test-python demo validate lint bench profile clean
+.PHONY: all build fmu test test-rust test-python demo validate perf lint bench profile clean
 
 all: build
 
@@ -45,6 +45,13 @@ demo: fmu .venv/ready
 validate: fmu .venv/ready
 	$(PYTHON) scripts/validate.py
 
+## What a step costs at 1e4 to 1e6 points on one and two threads, the
+## pressure solve against memory bandwidth, and Hysing case 1's errors against
+## wall time beside the build before the faster pressure solve (built here):
+## writes docs/performance.md and docs/performance/*.png (about 15 minutes).
+perf: fmu .venv/ready
+	$(PYTHON) scripts/perf.py $(PERF_ARGS)
+
 ## The Python environment of the demo and the FMPy tests.
 .venv/ready: requirements.txt
 	python3 -m venv .venv
@@ -56,7 +63,8 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --release --all-targets -- -D warnings
 
-## Criterion benchmarks: neighbour search and one full two-phase step at 1e4 and 1e5 points.
+## Criterion benchmarks: neighbour search, one full two-phase step at 1e4 and
+## 1e5 points, and the pressure solve (setup, reusing a hierarchy, with its own).
 bench:
 	$(CARGO) bench
 

@@ -21,9 +21,10 @@ class HysingRun(NamedTuple):
     label: str
 
 
-def hysing(case, spacings):
+def hysing(case, spacings, fmu="rising_bubble"):
     """Each entry of `spacings` is δr, or (δr, label, extra start values) for a
-    variant of the scene's settings. Returns the table's rows and the runs
+    variant of the scene's settings; `fmu` names the scene's FMU in
+    target/fmu, or is the Path of one. Returns the table's rows and the runs
     that reached t = 3."""
     ref = HYSING[case]
     values = {} if case == 1 else {"fluid2.density": 1.0, "fluid2.viscosity": 0.1, "sigma": 1.96}
@@ -33,7 +34,7 @@ def hysing(case, spacings):
         dr, label, extra = entry if isinstance(entry, tuple) else (entry, f"{entry:g}", {})
         vtk = tempfile.mkdtemp(prefix="mpldd-vtk-")
         try:
-            result, wall = run("rising_bubble", 3.0, 0.01,
+            result, wall = run(fmu, 3.0, 0.01,
                                {**values, **extra, "numerics.particle_spacing": dr}, vtk)
             points, phase = last_points(vtk)
         except Exception as error:  # a run that stops is a result too
