@@ -18,6 +18,7 @@
 import argparse
 import csv
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -104,11 +105,16 @@ def build_before(ref):
     return fmu
 
 
-def hysing_sweep(spacings, before_fmu):
-    """(label, δr, wall, errors) of each run, the two builds interleaved."""
+def before_label(ref):
+    return f"before ({ref})"
+
+
+def hysing_sweep(spacings, before_fmu, before):
+    """(build, δr, wall, run, table row) of each run, the two builds interleaved."""
     out = []
     for dr in spacings:
-        for label, fmu in [("this build", FMU / "rising_bubble.fmu"), (BEFORE_LABEL, before_fmu)]:
+        for label, fmu in [("this build", FMU / "rising_bubble.fmu"),
+                           (before_label(before), before_fmu)]:
             rows, runs = hysing(1, [dr], fmu=fmu)
             if not runs:
                 out.append((label, dr, float("nan"), None, rows[0]))
@@ -126,7 +132,7 @@ FOAM_RUNS = [("20×40, 3 outer correctors", "20", "3"), ("40×80, 3 outer correc
 def openfoam(label, cells, outer):
     """One interFoam run of the peer: its label, wall time and errors [%]."""
     with tempfile.TemporaryDirectory() as tmp:
-        env = {**__import__("os").environ, "RUN_DIR": tmp, "NOUTER": outer,
+        env = {**os.environ, "RUN_DIR": tmp, "NOUTER": outer,
                "PY": str(ROOT / ".venv" / "bin" / "python")}
         subprocess.run(["bash", str(PEER / "Allrun"), cells], env=env, check=True,
                        stdout=subprocess.DEVNULL)
@@ -146,8 +152,6 @@ def main():
     parser.add_argument("--no-openfoam", action="store_true",
                         help="leave out OpenFOAM's interFoam even where it is installed")
     args = parser.parse_args()
-    global BEFORE_LABEL
-    BEFORE_LABEL = f"before ({args.before})"
     PLOTS.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
@@ -167,7 +171,7 @@ def main():
     hysing_rows, foam = [], []
     if not args.quick:
         before_fmu = Path(args.before_fmu) if args.before_fmu else build_before(args.before)
-        hysing_rows = hysing_sweep([0.04, 0.0286, 0.02, 0.0143], before_fmu)
+        hysing_rows = hysing_sweep([0.04, 0.0286, 0.02, 0.0143], before_fmu, args.before)
         if not args.no_openfoam and OPENFOAM.exists():
             foam = [openfoam(*run) for run in FOAM_RUNS]
 
@@ -238,7 +242,7 @@ def write_page(profiles, stream, hysing_rows, foam, commit, before, total):
     if hysing_rows:
         lines += ["## Hysing case 1: accuracy against wall time", "",
                   f"Both builds through their FMUs with `fmpy.simulate_fmu`, in one sweep, "
-                  f"interleaved; \"{BEFORE_LABEL}\" is the FMU of commit {before}. "
+                  f"interleaved; \"{before_label(before)}\" is the FMU of commit {before}. "
                   "Reference MooNMD: y_c(3) = 1.0817, v_max = 0.2417, c_min = 0.9013.", "",
                   "| build | δr | points | steps | wall [s] | point-steps/s | y_c(3) | v_max | "
                   "c_min | mean rel. error y_c / v_c |",
@@ -281,7 +285,8 @@ def plot_scaling(profiles):
 def plot_hysing_cost(hysing_rows, foam):
     ref = {"y_c(3)": 1.0817, "v_max": 0.2417, "c_min": 0.9013}
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.5))
-    for label, style in [("this build", "-"), (BEFORE_LABEL, "--")]:
+    labels = list(dict.fromkeys(row[0] for row in hysing_rows))
+    for label, style in zip(labels, ["-", "--"]):
         runs = [(wall, run) for lab, _, wall, run, _ in hysing_rows if lab == label and run]
         if not runs:
             continue
@@ -310,8 +315,6 @@ def plot_hysing_cost(hysing_rows, foam):
     fig.savefig(PLOTS / "hysing_error_vs_time.png", dpi=120)
     plt.close(fig)
 
-
-BEFORE_LABEL = f"before ({BEFORE})"
 
 if __name__ == "__main__":
     main()

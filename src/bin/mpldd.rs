@@ -128,26 +128,24 @@ fn profile(scene: &Scene, steps: usize, csv: Option<&PathBuf>) -> Result<(), Str
     let wall = started.elapsed().as_secs_f64();
     let memory = peak_memory().map(|m| (m - before).max(0.0) / n as f64);
     let steps = steps.max(1);
+    let per_step = |v: f64| v / steps as f64;
+    let (ppe_iterations, viscous_iterations) = (
+        per_step(iterations as f64),
+        per_step(viscous_iterations as f64),
+    );
+    let (rate, ms_per_step) = ((n * steps) as f64 / wall, 1e3 * per_step(wall));
+    let threads = sim.install(|_| rayon::current_num_threads());
+    let setup_ms = 1e3 * total.pressure_setup / setups.max(1) as f64;
+    let boundary_points = sim.last_step.boundary_points;
     println!(
-        "{}: {n} points, {} boundary points, {steps} steps, {:.1} PPE iterations per step, {:.1} viscous iterations per step",
+        "{}: {n} points, {boundary_points} boundary points, {steps} steps, {ppe_iterations:.1} PPE iterations per step, {viscous_iterations:.1} viscous iterations per step",
         scene.name,
-        sim.last_step.boundary_points,
-        iterations as f64 / steps as f64,
-        viscous_iterations as f64 / steps as f64
     );
-    println!(
-        "{:.3e} point-steps/s ({:.2} ms per step), threads {}",
-        (n * steps) as f64 / wall,
-        1e3 * wall / steps as f64,
-        sim.install(|_| rayon::current_num_threads())
-    );
+    println!("{rate:.3e} point-steps/s ({ms_per_step:.2} ms per step), threads {threads}");
     if let Some(m) = memory {
         println!("peak memory {:.0} bytes per point", m);
     }
-    println!(
-        "multigrid hierarchy built in {setups} of {steps} steps, {:.3} ms per setup",
-        1e3 * total.pressure_setup / setups.max(1) as f64
-    );
+    println!("multigrid hierarchy built in {setups} of {steps} steps, {setup_ms:.3} ms per setup");
     let t = total.total().max(1e-12);
     let stages = [
         ("neighbours", total.neighbours),
@@ -166,38 +164,34 @@ fn profile(scene: &Scene, steps: usize, csv: Option<&PathBuf>) -> Result<(), Str
         );
     }
     if let Some(path) = csv {
-        let per_step = |v: f64| format!("{:.6}", 1e3 * v / steps as f64);
-        let mut header = vec![
-            "points",
-            "boundary_points",
-            "steps",
-            "threads",
-            "point_steps_per_s",
-            "ms_per_step",
-            "ppe_iterations",
-            "viscous_iterations",
-            "setups",
-            "setup_ms",
-            "peak_bytes_per_point",
-            "ppe_nonzeros",
-        ];
-        let mut row = vec![
-            n.to_string(),
-            sim.last_step.boundary_points.to_string(),
-            steps.to_string(),
-            sim.install(|_| rayon::current_num_threads()).to_string(),
-            format!("{:.1}", (n * steps) as f64 / wall),
-            format!("{:.4}", 1e3 * wall / steps as f64),
-            format!("{:.3}", iterations as f64 / steps as f64),
-            format!("{:.3}", viscous_iterations as f64 / steps as f64),
-            setups.to_string(),
-            format!("{:.4}", 1e3 * total.pressure_setup / setups.max(1) as f64),
-            memory.map_or("".into(), |m| format!("{m:.0}")),
-            sim.pressure_system().0.values.len().to_string(),
-        ];
-        let names: Vec<String> = stages.iter().map(|(s, _)| format!("{s}_ms")).collect();
-        header.extend(names.iter().map(String::as_str));
-        row.extend(stages.iter().map(|&(_, v)| per_step(v)));
+        let mut columns: Vec<(String, String)> = [
+            ("points", n.to_string()),
+            ("boundary_points", boundary_points.to_string()),
+            ("steps", steps.to_string()),
+            ("threads", threads.to_string()),
+            ("point_steps_per_s", format!("{rate:.1}")),
+            ("ms_per_step", format!("{ms_per_step:.4}")),
+            ("ppe_iterations", format!("{ppe_iterations:.3}")),
+            ("viscous_iterations", format!("{viscous_iterations:.3}")),
+            ("setups", setups.to_string()),
+            ("setup_ms", format!("{setup_ms:.4}")),
+            (
+                "peak_bytes_per_point",
+                memory.map_or("".into(), |m| format!("{m:.0}")),
+            ),
+            (
+                "ppe_nonzeros",
+                sim.pressure_system().0.values.len().to_string(),
+            ),
+        ]
+        .map(|(name, value)| (name.to_string(), value))
+        .into();
+        columns.extend(
+            stages
+                .iter()
+                .map(|&(s, v)| (format!("{s}_ms"), format!("{:.6}", 1e3 * per_step(v)))),
+        );
+        let (header, row): (Vec<String>, Vec<String>) = columns.into_iter().unzip();
         std::fs::write(path, format!("{}\n{}\n", header.join(","), row.join(",")))
             .map_err(|e| format!("--csv {}: {e}", path.display()))?;
     }

@@ -18,6 +18,17 @@ pub struct SolveReport {
     pub converged: bool,
 }
 
+impl SolveReport {
+    /// This solve followed by `next` from where it ended: the iterations of
+    /// both, and where `next` ended.
+    pub fn then(self, next: SolveReport) -> SolveReport {
+        SolveReport {
+            iterations: self.iterations + next.iterations,
+            ..next
+        }
+    }
+}
+
 /// Which preconditioner BiCGSTAB uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -50,8 +50,8 @@ struct Level {
 
 /// The coarse levels of one matrix, immutable once built, so a run and its
 /// saved states share them.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
-#[serde(from = "HierarchyLevels", into = "HierarchyLevels")]
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+#[serde(from = "HierarchyLevels")]
 pub struct Hierarchy {
     /// Rows of the matrix it was built from.
     fine_rows: usize,
@@ -63,24 +63,33 @@ pub struct Hierarchy {
 }
 
 /// What a [`Hierarchy`] stores: everything but the factors it recomputes.
-#[derive(Clone, serde::Serialize, serde::Deserialize)]
+#[derive(serde::Deserialize)]
 struct HierarchyLevels {
     fine_rows: usize,
     levels: Vec<Level>,
 }
 
-impl From<HierarchyLevels> for Hierarchy {
-    fn from(stored: HierarchyLevels) -> Hierarchy {
-        Hierarchy::new(stored.fine_rows, stored.levels)
+impl serde::Serialize for Hierarchy {
+    /// As [`HierarchyLevels`], borrowed (serde's `into` would copy the levels).
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        #[derive(serde::Serialize)]
+        struct Stored<'a> {
+            fine_rows: usize,
+            levels: &'a [Level],
+        }
+        serde::Serialize::serialize(
+            &Stored {
+                fine_rows: self.fine_rows,
+                levels: &self.levels,
+            },
+            serializer,
+        )
     }
 }
 
-impl From<Hierarchy> for HierarchyLevels {
-    fn from(h: Hierarchy) -> HierarchyLevels {
-        HierarchyLevels {
-            fine_rows: h.fine_rows,
-            levels: h.levels,
-        }
+impl From<HierarchyLevels> for Hierarchy {
+    fn from(stored: HierarchyLevels) -> Hierarchy {
+        Hierarchy::new(stored.fine_rows, stored.levels)
     }
 }
 

@@ -56,16 +56,10 @@ pub trait ForceTerm: Send + Sync {
 pub fn prediction_terms(physics: &Physics, numerics: &Numerics) -> Vec<Box<dyn ForceTerm>> {
     let mut terms: Vec<Box<dyn ForceTerm>> = Vec::new();
     terms.push(match numerics.viscosity {
-        ViscosityScheme::Explicit => Box::new(ExplicitViscosity {
-            mean: numerics.viscosity_mean,
-            acceleration: Vec::new(),
-        }),
+        ViscosityScheme::Explicit => Box::new(ExplicitViscosity::new(numerics)),
         ViscosityScheme::Implicit => Box::new(ImplicitViscosity::new(numerics)),
         ViscosityScheme::Auto => Box::new(EitherViscosity {
-            explicit: ExplicitViscosity {
-                mean: numerics.viscosity_mean,
-                acceleration: Vec::new(),
-            },
+            explicit: ExplicitViscosity::new(numerics),
             implicit: ImplicitViscosity::new(numerics),
             explicit_limit: viscosity::explicit_time_step_limit(physics, numerics),
         }),
@@ -103,6 +97,15 @@ struct ExplicitViscosity {
     mean: crate::physics::settings::InterfaceMean,
     /// (1/ρ)⟨∇·(μ∇u)⟩ of each point, m/s².
     acceleration: Vec<Vector>,
+}
+
+impl ExplicitViscosity {
+    fn new(numerics: &Numerics) -> Self {
+        ExplicitViscosity {
+            mean: numerics.viscosity_mean,
+            acceleration: Vec::new(),
+        }
+    }
 }
 
 impl ForceTerm for ExplicitViscosity {

@@ -92,8 +92,8 @@ pub struct PressureSolver {
     solver: BiCgStab,
     /// The multigrid hierarchy kept between solves.
     pub hierarchy: HierarchyReuse,
-    /// Wall time of the last solve's multigrid setup, s (0 when it reused one).
-    pub last_setup_time: Real,
+    /// Wall time of the last solve's multigrid setup, s (None when it reused one).
+    pub last_setup: Option<Real>,
 }
 
 /// The right-hand side of one pressure solve besides the frame.
@@ -158,50 +158,43 @@ impl PressureSolver {
         let scale = matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real
             * (p_max + q_max).max(1e-30);
         let mut report = self.solve_with_hierarchy(matrix, scale, numerics, true);
-        if !report.converged && self.last_setup_time == 0.0 {
+        if !report.converged && self.last_setup.is_none() {
             // A hierarchy of earlier steps that no longer serves: build it anew.
             guess(&mut self.solution);
-            let again = self.solve_with_hierarchy(matrix, scale, numerics, false);
-            report = SolveReport {
-                iterations: report.iterations + again.iterations,
-                ..again
-            };
+            report = report.then(self.solve_with_hierarchy(matrix, scale, numerics, false));
         }
+        let at_rest = cloud.pressure.iter().all(|&p| p == 0.0);
         // Starting from p = 0 (rest), the pull towards the previous pressure is
         // felt at the level ε·p: solve once more, pulling towards the first solution.
-        if report.converged && cloud.pressure.iter().all(|&p| p == 0.0) {
+        if report.converged && at_rest {
             let mean_diagonal = matrix.diagonal.iter().map(|d| d.abs()).sum::<Real>() / n as Real;
             let pull = LEVEL_PULL * mean_diagonal / (1.0 + LEVEL_PULL);
             for i in 0..n {
                 self.rhs[i] += pull * self.solution[i];
             }
-            let second = self.solver.solve_prepared(
-                matrix,
-                &self.rhs,
-                &mut self.solution,
-                numerics.ppe_tolerance,
-                scale,
-                numerics.ppe_max_iterations,
-            );
-            report = SolveReport {
-                iterations: report.iterations + second.iterations,
-                ..second
-            };
+            report = report.then(self.iterate(matrix, scale, numerics));
         }
         self.solver.release();
-        if report.converged {
+        if report.converged && !at_rest {
             // The pull holds the level only weakly against the discrete
             // system's incompatibility: keep the mean pressure where it was.
             let previous_mean = cloud.pressure.iter().sum::<Real>() / n as Real;
-            let mean = self.solution.iter().sum::<Real>() / n as Real;
-            let shift = if cloud.pressure.iter().all(|&p| p == 0.0) {
-                0.0
-            } else {
-                mean - previous_mean
-            };
+            let shift = self.solution.iter().sum::<Real>() / n as Real - previous_mean;
             self.solution.iter_mut().for_each(|s| *s -= shift);
         }
         report
+    }
+
+    /// BiCGSTAB on `matrix` from `self.solution`, with the preconditioner as prepared.
+    fn iterate(&mut self, matrix: &CsrMatrix, scale: Real, numerics: &Numerics) -> SolveReport {
+        self.solver.solve_prepared(
+            matrix,
+            &self.rhs,
+            &mut self.solution,
+            numerics.ppe_tolerance,
+            scale,
+            numerics.ppe_max_iterations,
+        )
     }
 
     /// One solve from `self.solution`, with the kept multigrid hierarchy
@@ -219,20 +212,12 @@ impl PressureSolver {
             .then(|| self.hierarchy.reusable(matrix.rows()))
             .flatten();
         let reused = reusable.is_some_and(|h| preconditioner.multigrid.reuse(matrix, h));
-        self.last_setup_time = 0.0;
-        if !reused {
+        self.last_setup = (!reused).then(|| {
             let start = std::time::Instant::now();
             preconditioner.factor(matrix);
-            self.last_setup_time = start.elapsed().as_secs_f64().max(Real::MIN_POSITIVE);
-        }
-        let report = self.solver.solve_prepared(
-            matrix,
-            &self.rhs,
-            &mut self.solution,
-            numerics.ppe_tolerance,
-            scale,
-            numerics.ppe_max_iterations,
-        );
+            start.elapsed().as_secs_f64()
+        });
+        let report = self.iterate(matrix, scale, numerics);
         if multigrid {
             if reused {
                 self.hierarchy.reused(report.iterations);

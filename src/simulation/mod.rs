@@ -694,7 +694,7 @@ impl Simulation {
         // 4. Pressure Poisson equation ∇·(∇p/ρ) = ∇·u*/Δt (Eq. 3).
         let solve = self.solve_pressure(dt, body, courant_dt, start_time)?;
         timings.pressure = clock.lap();
-        timings.pressure_setup = self.dynamics.pressure.last_setup_time;
+        timings.pressure_setup = self.dynamics.pressure.last_setup.unwrap_or(0.0);
 
         // 5. Correct uⁿ⁺¹ = u* − Δt ∇p/ρ, move xⁿ⁺¹ = xⁿ + Δt uⁿ⁺¹.
         self.correct_and_move(dt);
@@ -708,7 +708,7 @@ impl Simulation {
             timings,
             dt,
             ppe_iterations: solve.iterations,
-            ppe_setup: self.dynamics.pressure.last_setup_time > 0.0,
+            ppe_setup: self.dynamics.pressure.last_setup.is_some(),
             ppe_residual: solve.relative_residual,
             viscous_iterations,
             boundary_points: self.geometry.boundary.len(),
