@@ -148,3 +148,77 @@ fn a_small_mode_4_converges_towards_the_lamb_period() {
         "half-period errors {errors:?} (δr 0.00375, 0.0025)"
     );
 }
+
+/// The curvature the fit reads on the small mode r = R(1 + ε cos 4φ) at
+/// t = 0, against the exact κ(φ) of that curve at each point's angle: the
+/// slope of the regression of κR on the exact κR (1 for an unbiased fit)
+/// and the scatter about it.
+fn mode_curvature(spacing: f64, curvature: &str) -> (f64, f64) {
+    let (amplitude, radius) = (0.05, 0.075 / std::f64::consts::PI.sqrt());
+    let mut scene = common::case("square_droplet");
+    let droplet = &mut scene.regions[1];
+    droplet.rectangle = None;
+    droplet.circle = Some(mpldd::scene::Circle {
+        center: [0.1, 0.1],
+        radius,
+        mode: Some([4.0, amplitude]),
+    });
+    scene
+        .set("numerics.particle_spacing", &spacing.to_string())
+        .unwrap();
+    scene.set("surface_tension.curvature", curvature).unwrap();
+    let mut sim = scene.build();
+    sim.step(1e-6).unwrap();
+    let exact = |phi: f64| {
+        let c = (4.0 * phi).cos();
+        let r = radius * (1.0 + amplitude * c);
+        let r1 = -4.0 * radius * amplitude * (4.0 * phi).sin();
+        let r2 = -16.0 * radius * amplitude * c;
+        (r * r + 2.0 * r1 * r1 - r * r2) / (r * r + r1 * r1).powf(1.5)
+    };
+    let samples: Vec<(f64, f64)> = sim
+        .curvature()
+        .iter()
+        .zip(&sim.cloud.position)
+        .filter(|(k, _)| **k != 0.0)
+        .map(|(k, x)| (exact((x[1] - 0.1).atan2(x[0] - 0.1)) * radius, k * radius))
+        .collect();
+    let n = samples.len() as f64;
+    let (mx, my) = (
+        samples.iter().map(|s| s.0).sum::<f64>() / n,
+        samples.iter().map(|s| s.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = samples.iter().map(|s| (s.0 - mx) * (s.1 - my)).sum();
+    let sxx: f64 = samples.iter().map(|s| (s.0 - mx).powi(2)).sum();
+    let slope = sxy / sxx;
+    let scatter = (samples
+        .iter()
+        .map(|s| (s.1 - my - slope * (s.0 - mx)).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    (slope, scatter)
+}
+
+/// The height function reads the small mode's curvature without the
+/// circle's smoothing: measured slopes 0.910 / 0.981 (circle) and 0.983 /
+/// 1.000 (height) at R/δr = 17 / 34, the scatter 0.043 / 0.022 and 0.042 /
+/// 0.021 of 1/R.
+#[test]
+fn the_height_function_reads_a_short_wave_without_the_circles_bias() {
+    let mut slopes = Vec::new();
+    for spacing in [0.0025, 0.00125] {
+        let (circle, circle_scatter) = mode_curvature(spacing, "circle");
+        let (height, height_scatter) = mode_curvature(spacing, "height");
+        println!(
+            "δr {spacing}: slope circle {circle:.4} (scatter {circle_scatter:.4}), height {height:.4} (scatter {height_scatter:.4})"
+        );
+        assert!(height_scatter < 1.1 * circle_scatter, "δr {spacing}");
+        slopes.push((circle, height));
+    }
+    // The circle is biased low on the wave, and less so on a finer spacing.
+    assert!(slopes[0].0 < 0.93 && slopes[1].0 > slopes[0].0);
+    // The height function is within 2 % at 17 points per radius, 0.5 % at 34.
+    assert!((slopes[0].1 - 1.0).abs() < 0.02, "{slopes:?}");
+    assert!((slopes[1].1 - 1.0).abs() < 0.005, "{slopes:?}");
+}

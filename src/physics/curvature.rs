@@ -1,12 +1,15 @@
 //! The interface around one point as a circle, shared by the curvature of
 //! surface tension and the angle at the triple line: a weighted algebraic
 //! fit through the interface reference points near the point, which may
-//! see the interface continued beyond a wall through a [`Mirror`].
+//! see the interface continued beyond a wall through a [`Mirror`]. The
+//! curvature of surface tension refines it by a height function in the
+//! circle's tangent frame ([`curvature`]).
 
 use crate::core::kernel;
 use crate::core::math::{Real, Vector, DIM};
 use crate::geometry2d::circle;
 use crate::physics::frame::Geometry;
+use crate::physics::settings::CurvatureFit;
 
 /// The circle (or line) fitted through the interface around interface point
 /// i: a weighted algebraic circle fit (Pratt 1987) through the interface
@@ -18,88 +21,192 @@ use crate::physics::frame::Geometry;
 /// there, and the oscillating square droplet shed points from its tips).
 /// None where the points do not determine it.
 pub(crate) fn fit_circle(step: &Geometry, i: usize, mirrors: &[Mirror]) -> Option<InterfaceCircle> {
-    let (geometry, operators, neighbours) = (step.interface, step.operators, step.neighbours);
-    let (n, radius, position) = (step.points.len(), step.radius, step.points.position[i]);
-    debug_assert_eq!(DIM, 2, "the curvature fit is written for 2D");
-    if !geometry.is_interface_point[i] || geometry.normal[i].norm_squared() == 0.0 {
-        return None;
+    let fit = Samples::around(step, i, mirrors)?;
+    fit.circle()
+}
+
+/// κ at interface point i, 1/m, by `method`: the circle of [`fit_circle`],
+/// or a quartic height function fitted to the same samples in the circle's
+/// tangent frame (the circle where the height function is not defined: a
+/// circle smaller than the reach, samples on one side only).
+pub(crate) fn curvature(
+    step: &Geometry,
+    i: usize,
+    mirrors: &[Mirror],
+    method: CurvatureFit,
+) -> Option<Real> {
+    let fit = Samples::around(step, i, mirrors)?;
+    let circle = fit.circle()?;
+    match method {
+        CurvatureFit::Circle => Some(circle.curvature),
+        CurvatureFit::Height => Some(fit.height_curvature(&circle).unwrap_or(circle.curvature)),
     }
-    let normal = geometry.normal[i];
-    let reach = 2.0 * radius;
-    let usable =
-        |j: usize| j < n && geometry.is_interface_point[j] && geometry.normal[j].dot(&normal) > 0.0;
-    // Reference points relative to x_i: i's own, its interface neighbours',
-    // and theirs (two hops cover 2 r_s), each once.
-    let mut points: Vec<(u32, Vector)> = vec![(i as u32, geometry.plane_offset[i])];
-    let start_i = neighbours.offsets[i] as usize;
-    for (k, &j) in neighbours.of(i).iter().enumerate() {
-        let j = j as usize;
-        if !usable(j) {
-            continue;
+}
+
+/// The weighted interface reference points around one interface point, in
+/// units of the reach 2 r_s, relative to its own reference point.
+struct Samples {
+    /// (point, kernel weight) pairs.
+    points: Vec<(Vector, Real)>,
+    /// The point's reference point relative to the point, m.
+    origin: Vector,
+    /// The point's interface normal into fluid 2.
+    normal: Vector,
+    /// 2 r_s, m.
+    reach: Real,
+}
+
+impl Samples {
+    /// The samples of interface point i; None where it has no normal or
+    /// fewer than six samples.
+    fn around(step: &Geometry, i: usize, mirrors: &[Mirror]) -> Option<Samples> {
+        let (geometry, operators, neighbours) = (step.interface, step.operators, step.neighbours);
+        let (n, radius, position) = (step.points.len(), step.radius, step.points.position[i]);
+        debug_assert_eq!(DIM, 2, "the curvature fit is written for 2D");
+        if !geometry.is_interface_point[i] || geometry.normal[i].norm_squared() == 0.0 {
+            return None;
         }
-        let x_ij = operators.separation[start_i + k];
-        points.push((j as u32, x_ij + geometry.plane_offset[j]));
-        let start_j = neighbours.offsets[j] as usize;
-        for (m, &l) in neighbours.of(j).iter().enumerate() {
-            let l = l as usize;
-            if usable(l) {
-                points.push((
-                    l as u32,
-                    x_ij + operators.separation[start_j + m] + geometry.plane_offset[l],
-                ));
+        let normal = geometry.normal[i];
+        let reach = 2.0 * radius;
+        let usable = |j: usize| {
+            j < n && geometry.is_interface_point[j] && geometry.normal[j].dot(&normal) > 0.0
+        };
+        // Reference points relative to x_i: i's own, its interface neighbours',
+        // and theirs (two hops cover 2 r_s), each once.
+        let mut points: Vec<(u32, Vector)> = vec![(i as u32, geometry.plane_offset[i])];
+        let start_i = neighbours.offsets[i] as usize;
+        for (k, &j) in neighbours.of(i).iter().enumerate() {
+            let j = j as usize;
+            if !usable(j) {
+                continue;
+            }
+            let x_ij = operators.separation[start_i + k];
+            points.push((j as u32, x_ij + geometry.plane_offset[j]));
+            let start_j = neighbours.offsets[j] as usize;
+            for (m, &l) in neighbours.of(j).iter().enumerate() {
+                let l = l as usize;
+                if usable(l) {
+                    points.push((
+                        l as u32,
+                        x_ij + operators.separation[start_j + m] + geometry.plane_offset[l],
+                    ));
+                }
             }
         }
-    }
-    points.sort_unstable_by_key(|p| p.0);
-    points.dedup_by_key(|p| p.0);
-    // Relative to i's own reference point, in units of the reach.
-    let origin = geometry.plane_offset[i];
-    // Beyond walls: the points' images through each mirror that fall there.
-    let mut images = Vec::new();
-    for m in mirrors {
-        for &(_, q) in &points {
-            // Relative to the contact point.
-            let from_contact = q + position - m.point;
-            let image = q - 2.0 * from_contact.dot(&m.normal) * m.normal;
-            let height = (image + position - m.point).dot(&m.wall_normal);
-            // Beyond the wall, or kept on the fluid's side where the
-            // continuation turns past its fold limit (Mirror::fold).
-            if height < 0.0 || !m.fold {
-                images.push((u32::MAX, image));
-            } else if from_contact.dot(&m.wall_normal) > 0.0 {
-                // An image on the fluid's side (where the interface bends
-                // away from its direction at the contact point; the mirror
-                // itself is kept so that that direction's image lies beyond
-                // the wall, contact_angle::mirror_angle): folded back through
-                // the wall, it still bends the continuation the way the angle
-                // pulls.
-                images.push((u32::MAX, image - 2.0 * height * m.wall_normal));
+        points.sort_unstable_by_key(|p| p.0);
+        points.dedup_by_key(|p| p.0);
+        // Relative to i's own reference point, in units of the reach.
+        let origin = geometry.plane_offset[i];
+        // Beyond walls: the points' images through each mirror that fall there.
+        let mut images = Vec::new();
+        for m in mirrors {
+            for &(_, q) in &points {
+                // Relative to the contact point.
+                let from_contact = q + position - m.point;
+                let image = q - 2.0 * from_contact.dot(&m.normal) * m.normal;
+                let height = (image + position - m.point).dot(&m.wall_normal);
+                // Beyond the wall, or kept on the fluid's side where the
+                // continuation turns past its fold limit (Mirror::fold).
+                if height < 0.0 || !m.fold {
+                    images.push((u32::MAX, image));
+                } else if from_contact.dot(&m.wall_normal) > 0.0 {
+                    // An image on the fluid's side (where the interface bends
+                    // away from its direction at the contact point; the mirror
+                    // itself is kept so that that direction's image lies beyond
+                    // the wall, contact_angle::mirror_angle): folded back through
+                    // the wall, it still bends the continuation the way the angle
+                    // pulls.
+                    images.push((u32::MAX, image - 2.0 * height * m.wall_normal));
+                }
             }
         }
-    }
-    let samples: Vec<(Vector, Real)> = points
-        .iter()
-        .chain(images.iter())
-        .filter_map(|&(_, q)| {
-            let w = kernel::weight(q.norm(), reach);
-            (w > 0.0).then(|| ((q - origin) / reach, w))
+        let samples: Vec<(Vector, Real)> = points
+            .iter()
+            .chain(images.iter())
+            .filter_map(|&(_, q)| {
+                let w = kernel::weight(q.norm(), reach);
+                (w > 0.0).then(|| ((q - origin) / reach, w))
+            })
+            .collect();
+        if samples.len() < 6 {
+            return None;
+        }
+        Some(Samples {
+            points: samples,
+            origin,
+            normal,
+            reach,
         })
-        .collect();
-    if samples.len() < 6 {
-        return None;
     }
-    let circle::Fit { a, centre, .. } = circle::fit(&samples, circle::Normalisation::Pratt)?;
-    let curvature = if a == 0.0 {
-        0.0
-    } else {
-        centre.dot(&normal).signum() * 2.0 * a.abs() / reach
-    };
-    curvature.is_finite().then_some(InterfaceCircle {
-        origin,
-        curvature,
-        centre: origin + reach * centre,
-        normal,
-    })
+
+    /// Pratt's circle through the samples.
+    fn circle(&self) -> Option<InterfaceCircle> {
+        let (origin, normal, reach) = (self.origin, self.normal, self.reach);
+        let circle::Fit { a, centre, .. } =
+            circle::fit(&self.points, circle::Normalisation::Pratt)?;
+        let curvature = if a == 0.0 {
+            0.0
+        } else {
+            centre.dot(&normal).signum() * 2.0 * a.abs() / reach
+        };
+        curvature.is_finite().then_some(InterfaceCircle {
+            origin,
+            curvature,
+            centre: origin + reach * centre,
+            normal,
+        })
+    }
+
+    /// κ, 1/m, of the height function h(s) = Σ_{k≤4} c_k s^k fitted to the
+    /// samples (weighted least squares) in the frame of `circle` at the
+    /// point: s along its tangent, h along its normal into fluid 2 there;
+    /// κ = 2c₂/(1 + c₁²)^{3/2}. A circle fitted over the reach averages κ
+    /// over it (it reads a wave of a quarter of a droplet's circumference at
+    /// 17 points per radius 9 % low); the quartic terms take up what varies
+    /// within the reach. The circle's frame, not the point's normal, keeps
+    /// it right at sharp tips. None where the circle is smaller than the
+    /// reach (h(s) is not single-valued there), where the samples do not
+    /// reach a third of the way along both sides, or where the system is singular.
+    fn height_curvature(&self, circle: &InterfaceCircle) -> Option<Real> {
+        // The circle's normal at the point's reference point, into fluid 2
+        // (towards the centre where κ > 0), in units of the reach.
+        let kappa = circle.curvature * self.reach;
+        if kappa.abs() >= 1.0 {
+            return None;
+        }
+        // The frame's origin, the circle's point nearest the reference point.
+        let (normal, foot) = if kappa == 0.0 {
+            (self.normal, Vector::zeros())
+        } else {
+            let centre = (circle.centre - circle.origin) / self.reach;
+            let length = centre.norm();
+            if length == 0.0 {
+                return None;
+            }
+            let towards = centre / length;
+            (towards * kappa.signum(), centre - towards / kappa.abs())
+        };
+        let tangent = Vector::new(-normal[1], normal[0]);
+        let mut moments = nalgebra::SMatrix::<Real, 5, 5>::zeros();
+        let mut rhs = nalgebra::SVector::<Real, 5>::zeros();
+        let (mut lowest, mut highest): (Real, Real) = (0.0, 0.0);
+        for &(q, w) in &self.points {
+            let d = q - foot;
+            let (s, h) = (d.dot(&tangent), d.dot(&normal));
+            lowest = lowest.min(s);
+            highest = highest.max(s);
+            let powers =
+                nalgebra::SVector::<Real, 5>::from([1.0, s, s * s, s * s * s, s * s * s * s]);
+            moments += w * powers * powers.transpose();
+            rhs += w * h * powers;
+        }
+        if lowest > -1.0 / 3.0 || highest < 1.0 / 3.0 {
+            return None;
+        }
+        let c = moments.cholesky()?.solve(&rhs);
+        let curvature = 2.0 * c[2] / (1.0 + c[1] * c[1]).powf(1.5) / self.reach;
+        curvature.is_finite().then_some(curvature)
+    }
 }
 
 /// A line through which the interface near a wall is continued in the

@@ -179,6 +179,20 @@ pub enum PressureGuess {
     Printed,
 }
 
+/// How the curvature of the interface is estimated at an interface point
+/// (physics::curvature; docs/method.md, "Curvature").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CurvatureFit {
+    /// The fitted circle alone (Pratt's algebraic fit over 2 r_s; the
+    /// default).
+    #[default]
+    Circle,
+    /// A quartic height function in the tangent frame of the fitted circle:
+    /// no smoothing bias on short waves of a smooth interface.
+    Height,
+}
+
 /// Surface tension of the fluid 1 – fluid 2 interface.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SurfaceTension {
@@ -188,6 +202,8 @@ pub struct SurfaceTension {
     pub model: SurfaceTensionModel,
     /// The pressure solve's initial guess.
     pub initial_guess: PressureGuess,
+    /// How κ is estimated.
+    pub curvature: CurvatureFit,
 }
 
 /// The dynamic contact angle model at walls (method.md, "Dynamic contact

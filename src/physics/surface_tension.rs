@@ -19,7 +19,7 @@
 use crate::core::math::{Real, Vector};
 use crate::core::points::{PointCloud, DISPERSED};
 use crate::physics::contact_angle::TripleLine;
-use crate::physics::curvature::fit_circle;
+use crate::physics::curvature;
 use crate::physics::frame::{Frame, Geometry};
 use crate::physics::interface::phase_of;
 use crate::physics::settings::SurfaceTension;
@@ -60,7 +60,7 @@ impl InterfaceTension {
                 // Where the interface meets a wall: continued beyond it at the
                 // contact angle.
                 let mirrors = triple_line.map_or(Vec::new(), |t| t.mirrors_near(x, 3.0 * radius));
-                fit_circle(step, i, &mirrors).map(|c| c.curvature)
+                curvature::curvature(step, i, &mirrors, surface_tension.curvature)
             })
             .collect();
         // Every point with a neighbour of the other fluid: its own κ, or that of

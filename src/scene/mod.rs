@@ -329,6 +329,9 @@ pub struct SurfaceTensionSpec {
     /// "young_laplace", "none" or "printed".
     #[serde(default)]
     pub initial_guess: crate::physics::settings::PressureGuess,
+    /// "height" or "circle".
+    #[serde(default)]
+    pub curvature: crate::physics::settings::CurvatureFit,
 }
 
 /// The dynamic contact angle model's parameters (method.md, Eq. 11–16).
@@ -464,6 +467,7 @@ impl Scene {
                     sigma: st.sigma,
                     model: st.model,
                     initial_guess: st.initial_guess,
+                    curvature: st.curvature,
                 }),
                 _ => None,
             },
@@ -912,6 +916,13 @@ impl Scene {
                     .map(|s| s.initial_guess)
                     .unwrap_or_default(),
             ),
+            V::SurfaceTensionCurvature => keyword(
+                &self
+                    .surface_tension
+                    .as_ref()
+                    .map(|s| s.curvature)
+                    .unwrap_or_default(),
+            ),
             V::EffectsContactAngle => Value::Boolean(self.effects.contact_angle),
             V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
             V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
@@ -995,6 +1006,9 @@ impl Scene {
             V::SurfaceTensionInitialGuess => {
                 self.surface_tension_spec().initial_guess = from_keyword(info.name, &text()?)?
             }
+            V::SurfaceTensionCurvature => {
+                self.surface_tension_spec().curvature = from_keyword(info.name, &text()?)?
+            }
             V::EffectsContactAngle => self.effects.contact_angle = boolean()?,
             V::ContactAngleAdvancing => self.contact_angle_spec().advancing = real()?,
             V::ContactAngleReceding => self.contact_angle_spec().receding = real()?,
@@ -1036,6 +1050,7 @@ impl Scene {
             sigma: 0.0,
             model: Default::default(),
             initial_guess: Default::default(),
+            curvature: Default::default(),
         })
     }
 
@@ -1318,6 +1333,7 @@ mod variable_tests {
                 Variable::SurfaceTensionInitialGuess,
                 &["young_laplace", "printed", "none"],
             ),
+            (Variable::SurfaceTensionCurvature, &["circle", "height"]),
             (
                 Variable::NumericsViscosity,
                 &["explicit", "implicit", "auto"],
