@@ -69,8 +69,8 @@ fn square_droplet_oscillates_with_the_lamb_period() {
         start.mode4,
         diamond.1
     );
-    // Tolerances of this resolution: at δr = 0.0025 the diamond comes 11 %
-    // late and the square again 14 % (the small mode below: 11 %; it
+    // Tolerances of this resolution: at δr = 0.0025 the diamond comes 9 %
+    // late and the square again 13 % (the small mode below: 11 %; it
     // converges, docs/validation.md); a curvature off by 2× moves them by 40 %.
     let (half, whole) = (2.0 * diamond.0 / T4 - 1.0, square.0 / T4 - 1.0);
     assert!(
@@ -221,4 +221,70 @@ fn the_height_function_reads_a_short_wave_without_the_circles_bias() {
     // The height function is within 2 % at 17 points per radius, 0.5 % at 34.
     assert!((slopes[0].1 - 1.0).abs() < 0.02, "{slopes:?}");
     assert!((slopes[1].1 - 1.0).abs() < 0.005, "{slopes:?}");
+}
+
+/// The first step from rest of the small mode r = R(1 + ε cos 4φ), ε = 0.01,
+/// at R = 17 δr: the dense fluid's acceleration projected on that of
+/// potential flow, −∇p/ρ₂ with p = σε(n² − 1)/R (r/R)⁴ cos 4φ times
+/// ρ₂/(ρ₁ + ρ₂), over all its points and over those with a neighbour of the
+/// other fluid. Its square root is how much faster than Lamb's the mode
+/// would swing if nothing else acted.
+fn mode_acceleration(curvature: &str) -> (f64, f64) {
+    let (amplitude, radius, spacing) = (0.01, 0.075 / std::f64::consts::PI.sqrt(), 0.0025);
+    let mut scene = common::case("square_droplet");
+    let droplet = &mut scene.regions[1];
+    droplet.rectangle = None;
+    droplet.circle = Some(mpldd::scene::Circle {
+        center: [0.1, 0.1],
+        radius,
+        mode: Some([4.0, amplitude]),
+    });
+    scene
+        .set("numerics.particle_spacing", &spacing.to_string())
+        .unwrap();
+    scene.set("surface_tension.curvature", curvature).unwrap();
+    let mut sim = scene.build();
+    let dt = sim.step(1e-5).unwrap().dt;
+    let [fluid1, fluid2] = sim.physics.fluids;
+    let sigma = sim.physics.surface_tension.unwrap().sigma;
+    let scale = fluid2.density / (fluid1.density + fluid2.density) * sigma * amplitude * 15.0
+        / radius
+        * 4.0
+        / radius.powi(4)
+        / fluid2.density;
+    let (mut all, mut all_norm, mut row, mut row_norm) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..sim.cloud.len() {
+        if sim.cloud.phase[i] != mpldd::core::points::DISPERSED {
+            continue;
+        }
+        let x = sim.cloud.position[i] - mpldd::core::math::Vector::new(0.1, 0.1);
+        let (r, phi) = (x.norm(), x[1].atan2(x[0]));
+        let (radial, around) = (x / r, mpldd::core::math::Vector::new(-x[1], x[0]) / r);
+        // −∇[r⁴ cos 4φ] = −4r³ (cos 4φ e_r − sin 4φ e_φ).
+        let exact = -scale * r.powi(3) * ((4.0 * phi).cos() * radial - (4.0 * phi).sin() * around);
+        let a = sim.cloud.velocity[i] / dt;
+        all += a.dot(&exact);
+        all_norm += exact.norm_squared();
+        if sim.curvature()[i] != 0.0 {
+            row += a.dot(&exact);
+            row_norm += exact.norm_squared();
+        }
+    }
+    (all / all_norm, row / row_norm)
+}
+
+/// Measured: 0.883 (the points next to the interface 0.871) with the circle
+/// and 0.955 (0.942) with the height function; with the pairs across read
+/// at their midpoint's jump and only their normal part stretched, as
+/// before, 0.857 (0.832) and 0.926 (0.899).
+#[test]
+fn the_small_modes_first_acceleration_is_near_potential_flow() {
+    for (curvature, least) in [("circle", 0.87), ("height", 0.94)] {
+        let (all, row) = mode_acceleration(curvature);
+        println!(
+            "{curvature}: acceleration {all:.4} of potential flow, next to the interface {row:.4}"
+        );
+        assert!(all > least && all < 1.02, "{curvature}: {all:.4}");
+        assert!(row > least - 0.02 && row < 1.02, "{curvature}: {row:.4}");
+    }
 }

@@ -288,7 +288,7 @@ impl PressureSolver {
                 }
                 if let Some(jump) = jump {
                     // p_j − p_i − J_ij across the interface (Young–Laplace).
-                    b -= c * jump.pair_jump(cloud, boundary, i, j);
+                    b -= c * jump.pair_jump(cloud, boundary, i, j, fraction.get(i, k));
                 }
                 vals[k + 1] = -c;
             }
@@ -330,8 +330,9 @@ impl PressureSolver {
         let (fraction, normal) = (&frame.interface.fraction, &frame.interface.normal);
         let dt = frame.dt;
         velocity.par_iter_mut().enumerate().for_each(|(i, u)| {
+            // Where the interface's plane is known (θ of the pairs across).
             let denser = if fraction.has_pairs_across(i) && normal[i].norm_squared() > 0.0 {
-                gradient.denser_side(normal[i], i)
+                gradient.denser_side(i)
             } else {
                 None
             };
@@ -362,14 +363,10 @@ impl PressureGradient<'_> {
         let rho_i = cloud.density[i];
         let start = neighbours.offsets[i] as usize;
         operators.pair_gradient_at(neighbours, i, |pair, j| {
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
+            let theta = fraction.get(i, pair - start);
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, theta));
             (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
-                * inverse_density_mean(
-                    mean,
-                    rho_i,
-                    density_of(cloud, boundary, j),
-                    fraction.get(i, pair - start),
-                )
+                * inverse_density_mean(mean, rho_i, density_of(cloud, boundary, j), theta)
         })
     }
 }
@@ -393,13 +390,15 @@ fn neighbour_pressure(
 
 impl PressureGradient<'_> {
     /// ∇p/ρ at a point of the denser fluid next to the interface: the weighted
-    /// least-squares gradient in which a pair across the interface has its normal
-    /// part stretched by the density along it, e_ij = x_ij + (ρ̄_ij/ρ_i − 1)(x_ij·n̂)n̂
-    /// with ρ̄_ij = θρ_i + (1 − θ)ρ_j: the normal acceleration is continuous across the
-    /// interface (the sharp pair coefficient's rule), the tangential pressure
-    /// gradient is (a pair's tangential pressure difference is not the lighter
-    /// fluid's acceleration). Exact for the hydrostatic pressure of a flat interface.
-    fn denser_side(&self, normal: Vector, i: usize) -> Option<Vector> {
+    /// least-squares gradient in which a pair across the interface stands for
+    /// the point where it crosses, stretched beyond it by the lighter fluid's
+    /// share, e_ij = (ρ̄_ij/ρ_i) x_ij with ρ̄_ij = θρ_i + (1 − θ)ρ_j, and
+    /// carries p_j − J_ij with the jump where it crosses: the normal
+    /// acceleration is continuous across the interface (the sharp pair
+    /// coefficient's rule), and the tangential pressure gradient is the denser
+    /// side's where the lighter fluid's pressure is uniform along the
+    /// interface. Exact for the hydrostatic pressure of a flat interface.
+    fn denser_side(&self, i: usize) -> Option<Vector> {
         let (operators, neighbours) = (self.frame.operators, self.frame.neighbours);
         let (cloud, boundary) = (self.frame.points, self.frame.boundary);
         let (boundary_offset, jump) = (self.boundary_offset, self.jump);
@@ -416,16 +415,16 @@ impl PressureGradient<'_> {
             let w = operators.weight[start + k];
             let x = operators.separation[start + k];
             let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j));
+            let theta = fraction.get(i, k);
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, theta));
             let e = if phase_of(cloud, boundary, j) != phase {
                 let rho_j = density_of(cloud, boundary, j);
                 if rho_j >= rho_i {
                     return None;
                 }
                 denser = true;
-                let theta = fraction.get(i, k);
                 let rho_pair = theta * rho_i + (1.0 - theta) * rho_j;
-                x + (rho_pair / rho_i - 1.0) * x.dot(&normal) * normal
+                (rho_pair / rho_i) * x
             } else {
                 x
             };

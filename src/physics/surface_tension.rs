@@ -101,8 +101,12 @@ impl InterfaceTension {
     }
 
     /// The jump J_ij = p_j − p_i that the interface puts between point i and
-    /// its neighbour j (point or boundary point): ±½(σκ_i + σκ_j) across the
-    /// interface, 0 within one fluid.
+    /// its neighbour j (point or boundary point) where their segment crosses
+    /// it, `theta` of the way from i: ±σ((1 − θ)κ_i + θκ_j) across the
+    /// interface, 0 within one fluid. κ_i and κ_j stand for the curvature at
+    /// the two points' feet on the interface, so that this is σκ where the
+    /// pair crosses, the value both the pressure equation's pair coefficient
+    /// and the correction's stretched pairs take there.
     #[inline]
     pub fn pair_jump(
         &self,
@@ -110,6 +114,7 @@ impl InterfaceTension {
         boundary: &[BoundaryPoint],
         i: usize,
         j: usize,
+        theta: Real,
     ) -> Real {
         let n = cloud.len();
         let (phase_j, jump_j) = if j < n {
@@ -122,7 +127,7 @@ impl InterfaceTension {
         if phase_i == phase_j {
             return 0.0;
         }
-        let mean = 0.5 * (self.jump[i] + jump_j);
+        let mean = (1.0 - theta) * self.jump[i] + theta * jump_j;
         if phase_j == DISPERSED {
             mean
         } else {
