@@ -70,7 +70,7 @@ fn square_droplet_oscillates_with_the_lamb_period() {
         diamond.1
     );
     // Tolerances of this resolution: at δr = 0.0025 the diamond comes 9 %
-    // late and the square again 13 % (the small mode below: 11 %; it
+    // late and the square again 13 % (the small mode below: 11 % by its width; it
     // converges, docs/validation.md); a curvature off by 2× moves them by 40 %.
     let (half, whole) = (2.0 * diamond.0 / T4 - 1.0, square.0 / T4 - 1.0);
     assert!(
@@ -221,14 +221,20 @@ fn the_height_function_reads_a_short_wave_without_the_circles_bias() {
     // The height function is within 2 % at 17 points per radius, 0.5 % at 34.
     assert!((slopes[0].1 - 1.0).abs() < 0.02, "{slopes:?}");
     assert!((slopes[1].1 - 1.0).abs() < 0.005, "{slopes:?}");
+    // The paper's Eq. 10 (measured: slope 0.81, scatter 0.20 of 1/R at
+    // R = 17 δr) is there to be compared: it reads the wave with the right
+    // sign and size, noisily.
+    let (divergence, scatter) = mode_curvature(0.0025, "divergence");
+    println!("δr 0.0025: slope divergence {divergence:.4} (scatter {scatter:.4})");
+    assert!(divergence > 0.6 && divergence < 1.2 && scatter.is_finite());
 }
 
 /// The first step from rest of the small mode r = R(1 + ε cos 4φ), ε = 0.01,
 /// at R = 17 δr: the dense fluid's acceleration projected on that of
 /// potential flow, −∇p/ρ₂ with p = σε(n² − 1)/R (r/R)⁴ cos 4φ times
 /// ρ₂/(ρ₁ + ρ₂), over all its points and over those with a neighbour of the
-/// other fluid. Its square root is how much faster than Lamb's the mode
-/// would swing if nothing else acted.
+/// other fluid. One over its square root is how much slower than Lamb's
+/// the mode would swing if nothing else acted.
 fn mode_acceleration(curvature: &str) -> (f64, f64) {
     let (amplitude, radius, spacing) = (0.01, 0.075 / std::f64::consts::PI.sqrt(), 0.0025);
     let mut scene = common::case("square_droplet");

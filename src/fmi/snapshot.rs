@@ -19,7 +19,7 @@ use sha2::{Digest, Sha256};
 /// First bytes of a serialised state.
 pub const MAGIC: &[u8; 8] = b"MPLDDFS\0";
 /// Version of the byte format; raise it when [`Snapshot`] changes.
-pub const FORMAT_VERSION: u32 = 7;
+pub const FORMAT_VERSION: u32 = 8;
 
 /// Everything an instance needs to continue from a point of its run.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -28,7 +28,10 @@ pub(crate) fn fit_circle(step: &Geometry, i: usize, mirrors: &[Mirror]) -> Optio
 /// κ at interface point i, 1/m, by `method`: the circle of [`fit_circle`],
 /// or a quartic height function fitted to the same samples in the circle's
 /// tangent frame (the circle where the height function is not defined: a
-/// circle smaller than the reach, samples on one side only).
+/// circle smaller than the reach, samples on one side only), and the circle
+/// wherever the fit sees the interface continued beyond a wall: the
+/// continuation has a kink at the contact point that the circle's average
+/// turns into the wall's pull and a quartic would follow.
 pub(crate) fn curvature(
     step: &Geometry,
     i: usize,
@@ -38,8 +41,10 @@ pub(crate) fn curvature(
     let fit = Samples::around(step, i, mirrors)?;
     let circle = fit.circle()?;
     match method {
-        CurvatureFit::Circle => Some(circle.curvature),
-        CurvatureFit::Height => Some(fit.height_curvature(&circle).unwrap_or(circle.curvature)),
+        CurvatureFit::Height if mirrors.is_empty() => {
+            Some(fit.height_curvature(&circle).unwrap_or(circle.curvature))
+        }
+        _ => Some(circle.curvature),
     }
 }
 
@@ -165,17 +170,20 @@ impl Samples {
     /// 17 points per radius 9 % low); the quartic terms take up what varies
     /// within the reach. The circle's frame, not the point's normal, keeps
     /// it right at sharp tips. None where the circle is smaller than the
-    /// reach (h(s) is not single-valued there), where the samples do not
-    /// reach a third of the way along both sides, or where the system is singular.
+    /// reach (h(s) is not single-valued there), where fewer than two samples
+    /// lie beyond a third of the reach on either side, or where the system
+    /// is singular.
     fn height_curvature(&self, circle: &InterfaceCircle) -> Option<Real> {
-        // The circle's normal at the point's reference point, into fluid 2
-        // (towards the centre where κ > 0), in units of the reach.
+        // κ in units of the reach.
         let kappa = circle.curvature * self.reach;
         if kappa.abs() >= 1.0 {
             return None;
         }
-        // The frame's origin, the circle's point nearest the reference point.
-        let (normal, foot) = if kappa == 0.0 {
+        // The frame: the circle's normal at its point nearest the reference
+        // point (the frame's origin), into fluid 2 (towards the centre where
+        // κ > 0); for a near-line the point's own normal through the
+        // reference point (the centre's distance would cancel there).
+        let (normal, foot) = if kappa.abs() < 1e-9 {
             (self.normal, Vector::zeros())
         } else {
             let centre = (circle.centre - circle.origin) / self.reach;
@@ -189,18 +197,18 @@ impl Samples {
         let tangent = Vector::new(-normal[1], normal[0]);
         let mut moments = nalgebra::SMatrix::<Real, 5, 5>::zeros();
         let mut rhs = nalgebra::SVector::<Real, 5>::zeros();
-        let (mut lowest, mut highest): (Real, Real) = (0.0, 0.0);
+        let (mut before, mut beyond) = (0, 0);
         for &(q, w) in &self.points {
             let d = q - foot;
             let (s, h) = (d.dot(&tangent), d.dot(&normal));
-            lowest = lowest.min(s);
-            highest = highest.max(s);
+            before += (s < -1.0 / 3.0) as usize;
+            beyond += (s > 1.0 / 3.0) as usize;
             let powers =
                 nalgebra::SVector::<Real, 5>::from([1.0, s, s * s, s * s * s, s * s * s * s]);
             moments += w * powers * powers.transpose();
             rhs += w * h * powers;
         }
-        if lowest > -1.0 / 3.0 || highest < 1.0 / 3.0 {
+        if before < 2 || beyond < 2 {
             return None;
         }
         let c = moments.cholesky()?.solve(&rhs);

@@ -288,7 +288,8 @@ impl PressureSolver {
                 }
                 if let Some(jump) = jump {
                     // p_j − p_i − J_ij across the interface (Young–Laplace).
-                    b -= c * jump.pair_jump(cloud, boundary, i, j, fraction.get(i, k));
+                    let crossing = mean.crossing(fraction.get(i, k));
+                    b -= c * jump.pair_jump(cloud, boundary, i, j, crossing);
                 }
                 vals[k + 1] = -c;
             }
@@ -364,7 +365,8 @@ impl PressureGradient<'_> {
         let start = neighbours.offsets[i] as usize;
         operators.pair_gradient_at(neighbours, i, |pair, j| {
             let theta = fraction.get(i, pair - start);
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, theta));
+            let crossing = mean.crossing(theta);
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, crossing));
             (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
                 * inverse_density_mean(mean, rho_i, density_of(cloud, boundary, j), theta)
         })
@@ -397,7 +399,10 @@ impl PressureGradient<'_> {
     /// acceleration is continuous across the interface (the sharp pair
     /// coefficient's rule), and the tangential pressure gradient is the denser
     /// side's where the lighter fluid's pressure is uniform along the
-    /// interface. Exact for the hydrostatic pressure of a flat interface.
+    /// interface (as the density ratio grows; at ratio 10 the tangential
+    /// stretch is longer than that by (1 − θ)/10 of the pair's). Exact for the
+    /// hydrostatic pressure of a flat interface where the θ floor
+    /// (interface::DENSER_SIDE_MIN) is not reached.
     fn denser_side(&self, i: usize) -> Option<Vector> {
         let (operators, neighbours) = (self.frame.operators, self.frame.neighbours);
         let (cloud, boundary) = (self.frame.points, self.frame.boundary);
@@ -416,7 +421,8 @@ impl PressureGradient<'_> {
             let x = operators.separation[start + k];
             let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
             let theta = fraction.get(i, k);
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, theta));
+            let crossing = self.mean.crossing(theta);
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, crossing));
             let e = if phase_of(cloud, boundary, j) != phase {
                 let rho_j = density_of(cloud, boundary, j);
                 if rho_j >= rho_i {

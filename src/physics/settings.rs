@@ -33,6 +33,17 @@ pub enum InterfaceMean {
 }
 
 impl InterfaceMean {
+    /// Where this mean places the interface along a pair whose segment has
+    /// the fraction `theta` on i's side: θ for the sharp mean, the middle
+    /// for the others (the jump of a pair is taken there).
+    #[inline]
+    pub fn crossing(self, theta: Real) -> Real {
+        match self {
+            InterfaceMean::Sharp => theta,
+            InterfaceMean::Arithmetic | InterfaceMean::Harmonic => 0.5,
+        }
+    }
+
     /// The pair coefficient of φ_i and φ_j (both ≥ 0) for a pair whose
     /// segment has the fraction `theta` on i's side.
     #[inline]
@@ -191,6 +202,9 @@ pub enum CurvatureFit {
     /// A quartic height function in the tangent frame of the fitted circle:
     /// no smoothing bias on short waves of a smooth interface.
     Height,
+    /// κ = −∇·n̂ of the indicator's normalised gradient, both by Eq. 5 (the
+    /// paper's Eq. 10 as printed).
+    Divergence,
 }
 
 /// Surface tension of the fluid 1 – fluid 2 interface.

@@ -22,7 +22,7 @@ use crate::physics::contact_angle::TripleLine;
 use crate::physics::curvature;
 use crate::physics::frame::{Frame, Geometry};
 use crate::physics::interface::phase_of;
-use crate::physics::settings::SurfaceTension;
+use crate::physics::settings::{CurvatureFit, SurfaceTension};
 use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
@@ -48,6 +48,17 @@ impl InterfaceTension {
         let n = cloud.len();
         self.curvature.resize(n, 0.0);
         self.jump.resize(n, 0.0);
+        if surface_tension.curvature == CurvatureFit::Divergence {
+            let kappa = divergence_of_normal(step);
+            self.set(
+                surface_tension.sigma,
+                geometry,
+                neighbours,
+                operators,
+                &kappa,
+            );
+            return;
+        }
         // κ at interface points from the fit through the interface reference
         // points within twice the support radius.
         let fitted: Vec<Option<Real>> = (0..n)
@@ -63,9 +74,26 @@ impl InterfaceTension {
                 curvature::curvature(step, i, &mirrors, surface_tension.curvature)
             })
             .collect();
-        // Every point with a neighbour of the other fluid: its own κ, or that of
-        // the nearest interface point that has one.
-        let sigma = surface_tension.sigma;
+        self.set(
+            surface_tension.sigma,
+            geometry,
+            neighbours,
+            operators,
+            &fitted,
+        );
+    }
+
+    /// κ and σκ at every point with a neighbour of the other fluid: its own
+    /// κ in `fitted`, or that of the nearest neighbour that has one.
+    fn set(
+        &mut self,
+        sigma: Real,
+        geometry: &crate::physics::interface::InterfaceGeometry,
+        neighbours: &crate::core::neighbours::Neighbours,
+        operators: &crate::core::operators::Operators,
+        fitted: &[Option<Real>],
+    ) {
+        let n = fitted.len();
         self.curvature
             .par_iter_mut()
             .zip(self.jump.par_iter_mut())
@@ -105,8 +133,10 @@ impl InterfaceTension {
     /// it, `theta` of the way from i: ±σ((1 − θ)κ_i + θκ_j) across the
     /// interface, 0 within one fluid. κ_i and κ_j stand for the curvature at
     /// the two points' feet on the interface, so that this is σκ where the
-    /// pair crosses, the value both the pressure equation's pair coefficient
-    /// and the correction's stretched pairs take there.
+    /// pair crosses as the pair coefficient places it
+    /// ([`InterfaceMean::crossing`](crate::physics::settings::InterfaceMean::crossing):
+    /// θ, floored next to the denser point, for the sharp mean; ½ for the
+    /// others and where no plane cuts the pair).
     #[inline]
     pub fn pair_jump(
         &self,
@@ -151,4 +181,43 @@ impl InterfaceTension {
             *u += dt * self.jump[i] * gradient / cloud.density[i];
         });
     }
+}
+
+/// κ = −∇·n̂ with n̂ = ∇χ/|∇χ| (the paper's Eq. 10; χ the indicator of fluid
+/// 2, whose gradient is the paper's ∇ρ/ρ_diff up to its sign), both by Eq. 5,
+/// at every point with a neighbour of the other fluid. The divergence takes
+/// only neighbours that have a normal; a boundary point or a point without
+/// one counts as having i's.
+fn divergence_of_normal(step: &Geometry) -> Vec<Option<Real>> {
+    let (geometry, operators, neighbours) = (step.interface, step.operators, step.neighbours);
+    let (cloud, boundary) = (step.points, step.boundary);
+    let n = cloud.len();
+    let indicator = |j: usize| (phase_of(cloud, boundary, j) == DISPERSED) as u8 as Real;
+    let normals: Vec<Option<Vector>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            if !geometry.fraction.has_pairs_across(i) {
+                return None;
+            }
+            let chi_i = indicator(i);
+            let g = operators.gradient_at(neighbours, i, |j| indicator(j) - chi_i);
+            let length = g.norm();
+            (length > 0.0).then(|| g / length)
+        })
+        .collect();
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let n_i = normals[i]?;
+            let gradient = operators.vector_gradient_at(neighbours, i, |j| {
+                normals
+                    .get(j)
+                    .copied()
+                    .flatten()
+                    .map_or(Vector::zeros(), |n_j| n_j - n_i)
+            });
+            let kappa = -gradient.trace();
+            kappa.is_finite().then_some(kappa)
+        })
+        .collect()
 }

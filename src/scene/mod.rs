@@ -329,7 +329,7 @@ pub struct SurfaceTensionSpec {
     /// "young_laplace", "none" or "printed".
     #[serde(default)]
     pub initial_guess: crate::physics::settings::PressureGuess,
-    /// "height" or "circle".
+    /// "circle", "height" or "divergence".
     #[serde(default)]
     pub curvature: crate::physics::settings::CurvatureFit,
 }
@@ -1333,7 +1333,10 @@ mod variable_tests {
                 Variable::SurfaceTensionInitialGuess,
                 &["young_laplace", "printed", "none"],
             ),
-            (Variable::SurfaceTensionCurvature, &["circle", "height"]),
+            (
+                Variable::SurfaceTensionCurvature,
+                &["circle", "height", "divergence"],
+            ),
             (
                 Variable::NumericsViscosity,
                 &["explicit", "implicit", "auto"],

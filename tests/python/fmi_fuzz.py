@@ -434,7 +434,7 @@ KEYWORDS = {
     "numerics.viscous_stress": ["laplacian", "full"],
     "surface_tension.model": ["jump", "csf"],
     "surface_tension.initial_guess": ["young_laplace", "none", "printed"],
-    "surface_tension.curvature": ["circle", "height"],
+    "surface_tension.curvature": ["circle", "height", "divergence"],
     "output.vtk_dir": ["", "vtk", "deeper/vtk/dir"],
 }
 HOSTILE_STRINGS = [b"", b"%n%s%x%p%n", b"A" * 100000, b"\xff\xfe\xc0\x80", b"\xed\xa0\x80",
