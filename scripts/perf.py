@@ -29,12 +29,16 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from validation.hysing import hysing  # noqa: E402
+from validation.measuring import HYSING  # noqa: E402
 from validation.paths import CASES, DOCS, FMU, MPLDD, ROOT  # noqa: E402
 
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+# Hysing case 1, MooNMD (cases.md).
+REFERENCE = HYSING[1]
 
 PLOTS = DOCS / "performance"
 BEFORE = "885ca34"
@@ -138,9 +142,9 @@ def openfoam(label, cells, outer):
                        stdout=subprocess.DEVNULL)
         result = json.loads(next(Path(tmp).glob("*/results.json")).read_text())
     return {"label": label, "wall": result["wall_s"],
-            "e_y3": 100 * (result["y_c_end"] / 1.0817 - 1),
-            "e_vmax": 100 * (result["v_max"] / 0.2417 - 1),
-            "e_cmin": 100 * (result["c_min"] / 0.9013 - 1)}
+            "e_y3": 100 * (result["y_c_end"] / REFERENCE["y3"] - 1),
+            "e_vmax": 100 * (result["v_max"] / REFERENCE["vmax"] - 1),
+            "e_cmin": 100 * (result["c_min"] / REFERENCE["cmin"] - 1)}
 
 
 def main():
@@ -243,7 +247,8 @@ def write_page(profiles, stream, hysing_rows, foam, commit, before, total):
         lines += ["## Hysing case 1: accuracy against wall time", "",
                   f"Both builds through their FMUs with `fmpy.simulate_fmu`, in one sweep, "
                   f"interleaved; \"{before_label(before)}\" is the FMU of commit {before}. "
-                  "Reference MooNMD: y_c(3) = 1.0817, v_max = 0.2417, c_min = 0.9013.", "",
+                  f"Reference MooNMD: y_c(3) = {REFERENCE['y3']}, v_max = {REFERENCE['vmax']}, "
+                  f"c_min = {REFERENCE['cmin']}.", "",
                   "| build | δr | points | steps | wall [s] | point-steps/s | y_c(3) | v_max | "
                   "c_min | mean rel. error y_c / v_c |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
@@ -283,7 +288,7 @@ def plot_scaling(profiles):
 
 
 def plot_hysing_cost(hysing_rows, foam):
-    ref = {"y_c(3)": 1.0817, "v_max": 0.2417, "c_min": 0.9013}
+    ref = {"y_c(3)": REFERENCE["y3"], "v_max": REFERENCE["vmax"], "c_min": REFERENCE["cmin"]}
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.5))
     labels = list(dict.fromkeys(row[0] for row in hysing_rows))
     for label, style in zip(labels, ["-", "--"]):

@@ -91,6 +91,30 @@ fn square_droplet_oscillates_with_the_lamb_period() {
     );
 }
 
+/// R of the circle of the square droplet's area, m.
+fn square_radius() -> f64 {
+    0.075 / std::f64::consts::PI.sqrt()
+}
+
+/// The square droplet's scene with the droplet a circle of the square's area
+/// carrying the mode r = R(1 + ε cos 4φ) (ε = `amplitude`), at spacing
+/// `spacing` and with the curvature option `curvature`.
+fn mode_droplet(spacing: f64, amplitude: f64, curvature: &str) -> mpldd::scene::Scene {
+    let mut scene = common::case("square_droplet");
+    let droplet = &mut scene.regions[1];
+    droplet.rectangle = None;
+    droplet.circle = Some(mpldd::scene::Circle {
+        center: [0.1, 0.1],
+        radius: square_radius(),
+        mode: Some([4.0, amplitude]),
+    });
+    scene
+        .set("numerics.particle_spacing", &spacing.to_string())
+        .unwrap();
+    scene.set("surface_tension.curvature", curvature).unwrap();
+    scene
+}
+
 /// The droplet of the square's area as a circle with a small mode 4,
 /// r = R(1 + ε cos 4φ), ε = 0.05: the linear Lamb oscillation without the
 /// square's corners. Its width along x starts at its largest and is smallest
@@ -100,25 +124,14 @@ fn square_droplet_oscillates_with_the_lamb_period() {
 #[test]
 fn a_small_mode_4_converges_towards_the_lamb_period() {
     let amplitude: f64 = 0.05;
-    let radius = 0.075 / std::f64::consts::PI.sqrt();
+    let radius = square_radius();
     // Lamb's period for the equal-area radius R (1 + ε²/2)^½.
     let equal_area = radius * (1.0 + 0.5 * amplitude * amplitude).sqrt();
     let period =
         2.0 * std::f64::consts::PI / (60.0 * 0.02361 / (798.88 * equal_area.powi(3))).sqrt();
     let mut errors = Vec::new();
     for spacing in [0.00375, 0.0025] {
-        let mut scene = common::case("square_droplet");
-        let droplet = &mut scene.regions[1];
-        droplet.rectangle = None;
-        droplet.circle = Some(mpldd::scene::Circle {
-            center: [0.1, 0.1],
-            radius,
-            mode: Some([4.0, amplitude]),
-        });
-        scene
-            .set("numerics.particle_spacing", &spacing.to_string())
-            .unwrap();
-        let mut sim = scene.build();
+        let mut sim = mode_droplet(spacing, amplitude, "circle").build();
         let mut series = vec![(0.0, Observables::measure(&sim).width)];
         let mut t = 0.0;
         while t < 1.0 - 1e-9 {
@@ -154,20 +167,8 @@ fn a_small_mode_4_converges_towards_the_lamb_period() {
 /// slope of the regression of κR on the exact κR (1 for an unbiased fit)
 /// and the scatter about it.
 fn mode_curvature(spacing: f64, curvature: &str) -> (f64, f64) {
-    let (amplitude, radius) = (0.05, 0.075 / std::f64::consts::PI.sqrt());
-    let mut scene = common::case("square_droplet");
-    let droplet = &mut scene.regions[1];
-    droplet.rectangle = None;
-    droplet.circle = Some(mpldd::scene::Circle {
-        center: [0.1, 0.1],
-        radius,
-        mode: Some([4.0, amplitude]),
-    });
-    scene
-        .set("numerics.particle_spacing", &spacing.to_string())
-        .unwrap();
-    scene.set("surface_tension.curvature", curvature).unwrap();
-    let mut sim = scene.build();
+    let (amplitude, radius) = (0.05, square_radius());
+    let mut sim = mode_droplet(spacing, amplitude, curvature).build();
     sim.step(1e-6).unwrap();
     let exact = |phi: f64| {
         let c = (4.0 * phi).cos();
@@ -236,20 +237,8 @@ fn the_height_function_reads_a_short_wave_without_the_circles_bias() {
 /// other fluid. One over its square root is how much slower than Lamb's
 /// the mode would swing if nothing else acted.
 fn mode_acceleration(curvature: &str) -> (f64, f64) {
-    let (amplitude, radius, spacing) = (0.01, 0.075 / std::f64::consts::PI.sqrt(), 0.0025);
-    let mut scene = common::case("square_droplet");
-    let droplet = &mut scene.regions[1];
-    droplet.rectangle = None;
-    droplet.circle = Some(mpldd::scene::Circle {
-        center: [0.1, 0.1],
-        radius,
-        mode: Some([4.0, amplitude]),
-    });
-    scene
-        .set("numerics.particle_spacing", &spacing.to_string())
-        .unwrap();
-    scene.set("surface_tension.curvature", curvature).unwrap();
-    let mut sim = scene.build();
+    let (amplitude, radius, spacing) = (0.01, square_radius(), 0.0025);
+    let mut sim = mode_droplet(spacing, amplitude, curvature).build();
     let dt = sim.step(1e-5).unwrap().dt;
     let [fluid1, fluid2] = sim.physics.fluids;
     let sigma = sim.physics.surface_tension.unwrap().sigma;

@@ -17,11 +17,13 @@
 //! model, the wall's own line; θ_d with wall adhesion).
 
 use crate::core::math::{Real, Vector};
+use crate::core::neighbours::Neighbours;
+use crate::core::operators::Operators;
 use crate::core::points::{PointCloud, DISPERSED};
 use crate::physics::contact_angle::TripleLine;
 use crate::physics::curvature;
 use crate::physics::frame::{Frame, Geometry};
-use crate::physics::interface::phase_of;
+use crate::physics::interface::{phase_of, InterfaceGeometry};
 use crate::physics::settings::{CurvatureFit, SurfaceTension};
 use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
@@ -88,9 +90,9 @@ impl InterfaceTension {
     fn set(
         &mut self,
         sigma: Real,
-        geometry: &crate::physics::interface::InterfaceGeometry,
-        neighbours: &crate::core::neighbours::Neighbours,
-        operators: &crate::core::operators::Operators,
+        geometry: &InterfaceGeometry,
+        neighbours: &Neighbours,
+        operators: &Operators,
         fitted: &[Option<Real>],
     ) {
         let n = fitted.len();

@@ -891,6 +891,7 @@ impl Scene {
         use Variable as V;
         let numerics = self.numerics();
         let angles = self.contact_angle.as_ref();
+        let tension = self.surface_tension.as_ref();
         Some(match variable {
             V::Fluid1Density => Value::Real(self.fluid1.density),
             V::Fluid1Viscosity => Value::Real(self.fluid1.viscosity),
@@ -901,28 +902,14 @@ impl Scene {
             V::AccelerationX => Value::Real(self.body_acceleration[0]),
             V::AccelerationY => Value::Real(self.body_acceleration[1]),
             V::EffectsSurfaceTension => Value::Boolean(self.effects.surface_tension),
-            V::Sigma => Value::Real(self.surface_tension.as_ref().map_or(0.0, |s| s.sigma)),
-            V::SurfaceTensionModel => keyword(
-                &self
-                    .surface_tension
-                    .as_ref()
-                    .map(|s| s.model)
-                    .unwrap_or_default(),
-            ),
-            V::SurfaceTensionInitialGuess => keyword(
-                &self
-                    .surface_tension
-                    .as_ref()
-                    .map(|s| s.initial_guess)
-                    .unwrap_or_default(),
-            ),
-            V::SurfaceTensionCurvature => keyword(
-                &self
-                    .surface_tension
-                    .as_ref()
-                    .map(|s| s.curvature)
-                    .unwrap_or_default(),
-            ),
+            V::Sigma => Value::Real(tension.map_or(0.0, |s| s.sigma)),
+            V::SurfaceTensionModel => keyword(&tension.map(|s| s.model).unwrap_or_default()),
+            V::SurfaceTensionInitialGuess => {
+                keyword(&tension.map(|s| s.initial_guess).unwrap_or_default())
+            }
+            V::SurfaceTensionCurvature => {
+                keyword(&tension.map(|s| s.curvature).unwrap_or_default())
+            }
             V::EffectsContactAngle => Value::Boolean(self.effects.contact_angle),
             V::ContactAngleAdvancing => Value::Real(angles.map_or(90.0, |a| a.advancing)),
             V::ContactAngleReceding => Value::Real(angles.map_or(90.0, |a| a.receding)),
