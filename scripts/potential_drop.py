@@ -171,6 +171,32 @@ def lamb_period(radius, n_mode=4, sigma=SIGMA, rho=RHO):
     return 2 * np.pi / np.sqrt(n_mode * (n_mode ** 2 - 1) * sigma / (rho * radius ** 3))
 
 
+def decay_rate(radius, n_mode, sigma, rho, mu):
+    """The linear viscous decay rate of mode n of a 2D drop, 1/s, for the
+    amplitude (∝ e^{−γt}): `rho` and `mu` are (inside, outside).
+
+    Two parts (Lamb's dissipation method: γ = ⟨D⟩ / 2E, ⟨D⟩ the mean rate
+    of dissipation over a cycle, E the cycle's energy):
+    - the irrotational flows φ = A rⁿ cos nφ inside and A R²ⁿ r⁻ⁿ cos nφ
+      outside dissipate 2μ∫e:e = μ∮∂|u|²/∂n, which gives
+      γ₀ = n [2(n − 1) μ_in + 2(n + 1) μ_out] / [R² (ρ_in + ρ_out)]
+      (2n(n − 1)ν/R² for a drop in a void);
+    - their tangential velocities at r = R are opposite, 2nAR^{n−1} sin nφ
+      apart; an oscillating shear layer on each side carries that jump,
+      shared so that the stresses match (each side's μ/δ = √(μρω/2)), and
+      dissipates γ₁ = 2n √(ω/2) s / [R (ρ_in + ρ_out)] with
+      s = s_in s_out / (s_in + s_out), s = √(μρ), ω Lamb's frequency.
+    Returns (γ₀, γ₁)."""
+    (rho_in, rho_out), (mu_in, mu_out) = rho, mu
+    mass = radius ** 2 * (rho_in + rho_out)
+    irrotational = n_mode * (2 * (n_mode - 1) * mu_in + 2 * (n_mode + 1) * mu_out) / mass
+    omega = 2 * np.pi / lamb_period(radius, n_mode, sigma, rho_in + rho_out)
+    s_in, s_out = np.sqrt(mu_in * rho_in), np.sqrt(mu_out * rho_out)
+    shared = s_in * s_out / (s_in + s_out) if s_in + s_out > 0 else 0.0
+    layer = 2 * n_mode * np.sqrt(omega / 2) * shared / (radius * (rho_in + rho_out))
+    return irrotational, layer
+
+
 def lamb_period_of_area(area, n_mode=4, sigma=SIGMA, rho=RHO):
     """`lamb_period` of the drop of that area's radius."""
     return lamb_period(np.sqrt(area / np.pi), n_mode, sigma, rho)

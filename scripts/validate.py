@@ -2,7 +2,7 @@
 each at two or three resolutions, against the references of cases.md. Writes
 docs/validation.md and PNG plots under docs/validation/.
 
-    python scripts/validate.py [--quick] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-square]
+    python scripts/validate.py [--quick] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-decay | --only-square]
 
 Every number in the page is measured by this run on this machine. The
 studies, plots and the page's template are in scripts/validation/.
@@ -14,7 +14,7 @@ from validation import plotting
 from validation.guesses import guesses
 from validation.hard_cases import hard_cases
 from validation.hysing import hysing
-from validation.modes import amplitude_study, inviscid_modes, mode_droplet
+from validation.modes import DECAY_SPACINGS, amplitude_study, inviscid_modes, mode_decay, mode_droplet
 from validation.paths import DOCS, PLOTS
 from validation.reporting import render
 from validation.sessile import sessile_sweep
@@ -41,6 +41,8 @@ def arguments(argv=None):
                         help="the hard cases of cases.md alone (prints their table)")
     parser.add_argument("--only-inviscid", action="store_true",
                         help="the square's and the modes' inviscid periods alone (no unit runs; prints them)")
+    parser.add_argument("--only-decay", action="store_true",
+                        help="the small mode's viscous decay alone (prints its table)")
     parser.add_argument("--only-square", action="store_true",
                         help="the square droplet alone (prints its table; writes its plot)")
     return parser.parse_args(argv)
@@ -71,6 +73,11 @@ def main(argv=None):
         print("\n".join(inviscid_square()[0]))
         print(inviscid_modes())
         return
+    if options.only_decay:
+        rows, theory = mode_decay([0.0025] if quick else DECAY_SPACINGS)
+        print(f"theory: irrotational {theory[0]:.5f} 1/s, shear layers {theory[1]:.5f} 1/s")
+        print("\n".join(rows))
+        return
     if options.only_square:
         rows, runs = square_droplet(SQUARE_SPACINGS)
         plotting.plot_square_droplet(runs)
@@ -91,6 +98,7 @@ def main(argv=None):
     mode_rows, mode_t4, mode_runs = mode_droplet([0.0025] if quick else SQUARE_SPACINGS)
     plotting.plot_square_cost(in_the_case_box(square_runs), mode_runs)
     amplitudes = amplitude_study(mode_runs) if not quick else ""
+    decay_rows, decay_theory = mode_decay([0.0025] if quick else DECAY_SPACINGS)
 
     sessile_spacings = [0.004] if quick else [0.004, 0.003]
     sessile, sessile_shapes = sessile_sweep(sessile_spacings)
@@ -106,7 +114,7 @@ def main(argv=None):
     page = render(total_wall=total, hysing1=h1_rows, hysing2=h2_rows, static=s1 + s1000, square=sq,
                   inviscid_square=inviscid_rows, inviscid_times=inviscid,
                   square_against_inviscid=square_vs_inviscid, modes=mode_rows, mode_t4=mode_t4,
-                  amplitude_table=amplitudes, sessile=sessile, spreading=spread,
+                  amplitude_table=amplitudes, decay=decay_rows, decay_theory=decay_theory, sessile=sessile, spreading=spread,
                   spreading_equilibrium=spread_equilibrium, hard=hard, guesses=g)
     (DOCS / "validation.md").write_text(page)
     print(page)

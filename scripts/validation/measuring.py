@@ -59,6 +59,20 @@ def period_of(t, y):
     return found, 2 * np.mean(np.diff([0.0] + times)) if times else float("nan")
 
 
+def decay_of(found, start):
+    """The decay rate of an oscillation from its extrema `found` (t, y) and
+    its value at t = 0, 1/s: the least-squares slope of ln(half the swing
+    between successive extrema) on the swing's mid time (half swings, since
+    the oscillation's two signs need not be read alike). NaN with fewer
+    than three swings."""
+    points = [(0.0, start)] + list(found)
+    times = [0.5 * (a[0] + b[0]) for a, b in zip(points, points[1:])]
+    swings = [0.5 * abs(b[1] - a[1]) for a, b in zip(points, points[1:])]
+    if len(swings) < 3:
+        return float("nan")
+    return -np.polyfit(times, np.log(swings), 1)[0]
+
+
 def lamb_cycle(t, y):
     """The first cycle of y(t) (the width along x, or the mode-4 amplitude):
     mode 4 turns the square into a diamond (y largest) at T4/2 and back (y

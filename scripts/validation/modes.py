@@ -8,26 +8,53 @@ import numpy as np
 
 import potential_drop
 
-from .measuring import area_change, period_of
-from .running import rate, reason, run_to_end, square_variant_fmu, stopped_early
+from .measuring import area_change, decay_of, period_of
+from .running import rate, reason, run_to_end, scene_file, square_variant_fmu, stopped_early
 from .square import PeriodRun
 
 SQUARE_RADIUS = 0.075 / np.sqrt(np.pi)
+# The decay study's spacings: the two finest of the period's (R/δr 24, 34).
+DECAY_SPACINGS = (0.00175, 0.00125)
 
 
-def mode_droplet(spacings, amplitude=0.05, stop=2.8):
-    """The ethanol droplet of the square's area as a circle with a small mode 4,
-    r = R (1 + ε cos 4φ): the linear Lamb oscillation itself, without the
-    square's corners and large amplitude. Its mode-4 amplitude (fluid2.mode4)
-    starts at ε; its extrema give the period and the decay, and so do those
-    of the width along x (from 2R(1 + ε)). Returns the table's rows, Lamb's
-    period T₄ for the mode and the runs' period errors against it."""
+def mode_fmu(amplitude):
+    """The FMU of the ethanol droplet of the square's area as a circle with a
+    small mode 4, r = R (1 + ε cos 4φ); and the scene's fluids."""
     fmu = square_variant_fmu("mode4_droplet", [(
         "rectangle = { min = [0.0625, 0.0625], max = [0.1375, 0.1375] }",
         f"circle = {{ center = [0.1, 0.1], radius = {SQUARE_RADIUS:.7f}, mode = [4.0, {amplitude}] }}")])
-    # Lamb's period for the equal-area radius R (1 + ε²/2)^½.
-    radius = SQUARE_RADIUS * np.sqrt(1 + amplitude ** 2 / 2)
-    t4 = potential_drop.lamb_period(radius, rho=798.88)
+    return fmu
+
+
+def fluids():
+    """(ρ, μ) of the droplet and of the outer fluid in cases/square_droplet.toml."""
+    scene = scene_file("square_droplet")
+    return ((scene["fluid2"]["density"], scene["fluid1"]["density"]),
+            (scene["fluid2"]["viscosity"], scene["fluid1"]["viscosity"]))
+
+
+def equal_area_radius(amplitude):
+    """The radius of the circle of the mode's area, R (1 + ε²/2)^½."""
+    return SQUARE_RADIUS * np.sqrt(1 + amplitude ** 2 / 2)
+
+
+def theory_decay(amplitude):
+    """The linear decay rate of the mode (potential_drop.decay_rate: the
+    irrotational flows' and the shear layers' parts), 1/s."""
+    rho, mu = fluids()
+    sigma = scene_file("square_droplet")["surface_tension"]["sigma"]
+    return potential_drop.decay_rate(equal_area_radius(amplitude), 4, sigma, rho, mu)
+
+
+def mode_droplet(spacings, amplitude=0.05, stop=2.8):
+    """The linear Lamb oscillation without the square's corners and large
+    amplitude (mode_fmu). Its mode-4 amplitude (fluid2.mode4) starts at ε;
+    its extrema give the period and the decay, and so do those of the width
+    along x (from 2R(1 + ε)). Returns the table's rows, Lamb's period T₄ for
+    the mode and the runs' period errors against it."""
+    fmu = mode_fmu(amplitude)
+    rho, _ = fluids()
+    t4 = potential_drop.lamb_period(equal_area_radius(amplitude), rho=sum(rho))
     rows, runs = [], []
     try:
         for dr in spacings:
@@ -39,19 +66,39 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8):
             found, period = period_of(t, result["fluid2.mode4"])
             _, width_period = period_of(t, result["fluid2.width"])
             amplitudes = [result["fluid2.mode4"][0]] + [e[1] for e in found]
-            # Half the swings between successive extrema (ε₄'s two signs are
-            # not read alike: the seeded rings, the lattice).
-            swings = [abs(b - a) / 2 for a, b in zip(amplitudes, amplitudes[1:])]
-            decay = swings[-1] / swings[0] if len(swings) > 1 else float("nan")
             rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {int(result['solver.steps'][-1])} | "
                         f"{wall:.1f} | {rate(result, wall):.2e} | {period:.3f} ({100 * (period / t4 - 1):+.1f} %) | "
                         f"{width_period:.3f} ({100 * (width_period / t4 - 1):+.1f} %) | "
-                        f"{' / '.join(f'{a:+.4f}' for a in amplitudes)} | {100 * (1 - decay):.1f} % | "
-                        f"{area_change(result):.2f} % |")
+                        f"{' / '.join(f'{a:+.4f}' for a in amplitudes)} | "
+                        f"{decay_of(found, result['fluid2.mode4'][0]):.4f} | {area_change(result):.2f} % |")
             runs.append(PeriodRun(dr, wall, 100 * (period / t4 - 1)))
     finally:
         shutil.rmtree(fmu.parent, ignore_errors=True)
     return rows, t4, runs
+
+
+def mode_decay(spacings, amplitude=0.05, stop=8.0):
+    """The small mode's viscous decay over about six periods against linear
+    theory (theory_decay, both fluids). Returns the table's rows and the
+    theory's two parts (γ₀, γ₁)."""
+    fmu = mode_fmu(amplitude)
+    irrotational, layer = theory_decay(amplitude)
+    reference = irrotational + layer
+    rows = []
+    try:
+        for dr in spacings:
+            result, wall, why = run_to_end(fmu, stop, 0.005, {"numerics.particle_spacing": dr})
+            if result is None or stopped_early(result, stop) is not None:
+                rows.append(f"| {dr:g} | – | {wall:.1f} | – | – | – | stopped: {reason(why)} |")
+                continue
+            found, _ = period_of(result["time"], result["fluid2.mode4"])
+            gamma = decay_of(found, result["fluid2.mode4"][0])
+            rows.append(f"| {dr:g} | {int(result['solver.points'][-1])} | {wall:.1f} | {len(found)} | "
+                        f"{gamma:.4f} | {100 * (gamma / reference - 1):+.0f} % | "
+                        f"{100 * (gamma / irrotational - 1):+.0f} % |")
+    finally:
+        shutil.rmtree(fmu.parent, ignore_errors=True)
+    return rows, (irrotational, layer)
 
 
 def inviscid_modes(amplitudes=(0.05, 0.1, 0.15), n=128, dt=0.002, stop=2.8):

@@ -17,11 +17,11 @@ def lines(rows):
 
 def render(*, total_wall, hysing1, hysing2, static, square, inviscid_square, inviscid_times,
            square_against_inviscid, modes, mode_t4, amplitude_table, sessile, spreading,
-           spreading_equilibrium, hard, guesses):
+           spreading_equilibrium, hard, guesses, decay, decay_theory):
     """The page: the template with each study's rows, the total wall time
     (s), the inviscid square's times (2 × first maximum, first minimum,
-    period; s), Lamb's period of the small mode (s) and the amplitude
-    study's table."""
+    period; s), Lamb's period of the small mode (s), the amplitude
+    study's table and the decay study's theory (γ₀, γ₁; 1/s)."""
     fields = {
         "total_wall": total_wall,
         "hysing1_rows": lines(hysing1),
@@ -34,6 +34,10 @@ def render(*, total_wall, hysing1, hysing2, static, square, inviscid_square, inv
         "mode_t4": mode_t4,
         "mode_rows": lines(modes),
         "amplitude_table": amplitude_table,
+        "decay_rows": lines(decay),
+        "decay_irrotational": decay_theory[0],
+        "decay_layer": decay_theory[1],
+        "decay_reference": sum(decay_theory),
         "non_wetting_mu2": NON_WETTING_MU2,
         "non_wetting_mu1": NON_WETTING_MU1,
         "sessile_window": SESSILE_WINDOW,

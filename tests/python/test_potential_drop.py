@@ -61,3 +61,27 @@ def test_a_large_mode_is_slower():
     is within 0.1 %."""
     ratio, _, _ = period_over_lamb(0.1)
     assert 1.02 < ratio < 1.06, ratio
+
+
+def test_the_decay_rate_is_lambs_in_a_void_and_the_outer_flows_dissipation():
+    """In a void, 2n(n − 1)ν/R² (Lamb); the outer fluid's irrotational share
+    equals 2μ∫e:e of its flow A R²ⁿ r⁻ⁿ cos nφ, integrated on a polar grid,
+    over 2E with E the cycle's energy ½∫ρ|u|² of both flows (at A = 1)."""
+    n, mu, rho = 4, 1e-3, 800.0
+    irrotational, layer = pd.decay_rate(RADIUS, n, 0.02, (rho, 0.0), (mu, 0.0))
+    assert irrotational == pytest.approx(2 * n * (n - 1) * mu / rho / RADIUS ** 2, rel=1e-12)
+    assert layer == 0.0
+    mu_out, rho_out = 2e-5, 1.2
+    with_outer, _ = pd.decay_rate(RADIUS, n, 0.02, (rho, rho_out), (mu, mu_out))
+    # The outer flow's strain: for φ = r⁻ⁿ cos nφ (times R²ⁿ), e:e = 2n²(n+1)² r^(−2n−4).
+    r = RADIUS * np.geomspace(1, 200, 20001)
+    strain = 2 * n ** 2 * (n + 1) ** 2 * RADIUS ** (4 * n) * r ** (-2 * n - 4)
+    dissipation = 2 * mu_out * np.trapezoid(strain * 2 * np.pi * r, r)
+    speed2 = lambda rr, k: n ** 2 * rr ** (2 * k)  # |u|² of r^(±n) cos nφ, over cos²+sin²
+    inner_energy = 0.5 * rho * np.pi * n * RADIUS ** (2 * n)
+    outer_energy = 0.5 * rho_out * np.trapezoid(speed2(r, -n - 1) * RADIUS ** (4 * n) * 2 * np.pi * r, r)
+    assert outer_energy == pytest.approx(0.5 * rho_out * np.pi * n * RADIUS ** (2 * n), rel=1e-4)
+    # ⟨D⟩ over a cycle is half the peak; E is the peak kinetic energy.
+    outer_share = 0.5 * dissipation / (2 * (inner_energy + outer_energy))
+    inner_alone = irrotational * rho / (rho + rho_out)
+    assert with_outer - inner_alone == pytest.approx(outer_share, rel=1e-4)
