@@ -1687,6 +1687,7 @@ const KNOWN_KEYS: &[&str] = &[
     "threads",
     "neighbour_search",
     "seeding",
+    "seeding_jitter",
     "viscous_stress",
     "max_points",
     "max_internal_steps",

@@ -100,6 +100,9 @@ pub struct Numerics {
     pub neighbour_search: NeighbourAlgorithm,
     /// How the initial points are placed.
     pub seeding: Seeding,
+    /// Largest offset of an initial point from its seeded place along each
+    /// axis, in units of δr (uniform, the same every run; 0 for none).
+    pub seeding_jitter: Real,
     /// Which viscous stress the prediction uses.
     pub viscous_stress: ViscousStress,
     /// Most points a run may seed (checked before anything is allocated).
@@ -149,6 +152,7 @@ impl Default for Numerics {
             threads: 0,
             neighbour_search: NeighbourAlgorithm::CellList,
             seeding: Seeding::Conforming,
+            seeding_jitter: 0.0,
             viscous_stress: ViscousStress::Laplacian,
             max_points: 2_000_000,
             max_internal_steps: 10_000,

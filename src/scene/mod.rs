@@ -275,6 +275,8 @@ pub struct NumericsSpec {
     pub neighbour_search: Option<crate::core::neighbours::NeighbourAlgorithm>,
     /// "conforming" (rings along circle boundaries) or "lattice".
     pub seeding: Option<crate::physics::settings::Seeding>,
+    /// See [`Numerics::seeding_jitter`].
+    pub seeding_jitter: Option<Real>,
     /// "laplacian" or "full".
     pub viscous_stress: Option<crate::physics::settings::ViscousStress>,
     /// Most points a run may seed.
@@ -450,6 +452,7 @@ impl Scene {
             threads: s.threads.unwrap_or(d.threads),
             neighbour_search: s.neighbour_search.unwrap_or(d.neighbour_search),
             seeding: s.seeding.unwrap_or(d.seeding),
+            seeding_jitter: s.seeding_jitter.unwrap_or(d.seeding_jitter),
             viscous_stress: s.viscous_stress.unwrap_or(d.viscous_stress),
             max_points: s.max_points.unwrap_or(d.max_points),
             max_internal_steps: s.max_internal_steps.unwrap_or(d.max_internal_steps),
@@ -545,6 +548,8 @@ impl Scene {
                     }),
             );
         }
+        // A point's fluid is its seeded place's; the jitter moves it after.
+        let mut jitter = Jitter::new(numerics.seeding_jitter * spacing);
         let mut cloud = PointCloud::default();
         for x in positions {
             if let Some(region) = self.regions.iter().rev().find(|r| r.contains(&x)) {
@@ -553,7 +558,7 @@ impl Scene {
                 } else {
                     CONTINUOUS
                 };
-                cloud.push(x, phase, physics.fluid(phase));
+                cloud.push(x + jitter.offset(), phase, physics.fluid(phase));
             }
         }
         cloud
@@ -935,6 +940,7 @@ impl Scene {
             V::NumericsMaxPoints => Value::Integer(numerics.max_points as i64),
             V::NumericsMaxInternalSteps => Value::Integer(numerics.max_internal_steps as i64),
             V::NumericsSeeding => keyword(&numerics.seeding),
+            V::NumericsSeedingJitter => Value::Real(numerics.seeding_jitter),
             V::NumericsViscousStress => keyword(&numerics.viscous_stress),
             V::OutputVtkDir => Value::String(self.output.vtk_dir.clone()),
             V::OutputVtkInterval => Value::Real(self.output.vtk_interval),
@@ -1018,6 +1024,7 @@ impl Scene {
             V::NumericsMaxPoints => self.numerics.max_points = Some(count()?),
             V::NumericsMaxInternalSteps => self.numerics.max_internal_steps = Some(count()?),
             V::NumericsSeeding => self.numerics.seeding = Some(from_keyword(info.name, &text()?)?),
+            V::NumericsSeedingJitter => self.numerics.seeding_jitter = Some(real()?),
             V::NumericsViscousStress => {
                 self.numerics.viscous_stress = Some(from_keyword(info.name, &text()?)?)
             }
@@ -1129,6 +1136,32 @@ fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     }
 }
 
+/// The offsets of a jittered seeding: uniform in [−a, a] along each axis,
+/// drawn in seeding order from a fixed seed, so that a scene seeds the same
+/// points every run and on every machine (ChaCha8 is portable).
+struct Jitter {
+    amplitude: Real,
+    source: rand_chacha::ChaCha8Rng,
+}
+
+impl Jitter {
+    fn new(amplitude: Real) -> Jitter {
+        use rand::SeedableRng;
+        Jitter {
+            amplitude,
+            source: rand_chacha::ChaCha8Rng::seed_from_u64(0x006d_706c_6464),
+        }
+    }
+
+    fn offset(&mut self) -> Vector {
+        use rand::Rng;
+        if self.amplitude == 0.0 {
+            return Vector::zeros();
+        }
+        Vector::from_fn(|_, _| self.source.gen_range(-self.amplitude..=self.amplitude))
+    }
+}
+
 #[cfg(test)]
 mod seeding_tests {
     use super::*;
@@ -1184,6 +1217,32 @@ particle_spacing = {spacing}
                 closest / spacing
             );
         }
+    }
+
+    /// A jittered seeding moves each point of the regular one by at most the
+    /// jitter along each axis, keeps its fluid, spreads the offsets over the
+    /// whole range, and is the same on every call.
+    #[test]
+    fn a_jittered_seeding_stays_within_its_amplitude_and_repeats() {
+        let mut scene = disc_scene(0.25, 0.02);
+        scene.numerics.seeding = Some(Seeding::Lattice);
+        let regular = scene.seed_points();
+        scene.set("numerics.seeding_jitter", "0.1").unwrap();
+        let jittered = scene.seed_points();
+        assert_eq!(jittered.len(), regular.len());
+        assert_eq!(jittered.phase, regular.phase);
+        let offsets: Vec<Vector> = (jittered.position.iter().zip(&regular.position))
+            .map(|(a, b)| (a - b) / 0.02)
+            .collect();
+        let largest = offsets.iter().map(|d| d.amax()).fold(0.0, Real::max);
+        assert!(
+            largest <= 0.1 + 1e-12 && largest > 0.099,
+            "largest offset {largest} δr"
+        );
+        let mean = offsets.iter().sum::<Vector>() / offsets.len() as Real;
+        assert!(mean.amax() < 0.01, "mean offset {mean:?} δr");
+        assert_eq!(scene.seed_points().position, jittered.position);
+        assert!(scene.set("numerics.seeding_jitter", "0.3").is_err());
     }
 
     /// A rectangle whose edges fall on lattice points gets its width's worth
