@@ -2,7 +2,8 @@
 each at two or three resolutions, against the references of cases.md. Writes
 docs/validation.md and PNG plots under docs/validation/.
 
-    python scripts/validate.py [--quick] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-decay | --only-square]
+    python scripts/validate.py [--quick] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-decay |
+     --only-long-static | --only-square]
 
 Every number in the page is measured by this run on this machine. The
 studies, plots and the page's template are in scripts/validation/.
@@ -21,7 +22,7 @@ from validation.sessile import sessile_sweep
 from validation.spreading import spreading
 from validation.square import (INVISCID_SQUARES, SQUARE_SPACINGS, against_inviscid, in_the_case_box,
                                inviscid_square, square_droplet)
-from validation.static_droplet import static_droplet
+from validation.static_droplet import LONG_STATIC_SPACING, long_static_droplet, static_droplet
 
 
 def arguments(argv=None):
@@ -43,6 +44,8 @@ def arguments(argv=None):
                         help="the square's and the modes' inviscid periods alone (no unit runs; prints them)")
     parser.add_argument("--only-decay", action="store_true",
                         help="the small mode's viscous decay alone (prints its table)")
+    parser.add_argument("--only-long-static", action="store_true",
+                        help="the static droplet at La 12 000 to 100 capillary times alone (prints its table)")
     parser.add_argument("--only-square", action="store_true",
                         help="the square droplet alone (prints its table; writes its plot)")
     return parser.parse_args(argv)
@@ -78,6 +81,9 @@ def main(argv=None):
         print(f"theory: irrotational {theory[0]:.5f} 1/s, shear layers {theory[1]:.5f} 1/s")
         print("\n".join(rows))
         return
+    if options.only_long_static:
+        print("\n".join(long_static_droplet(LONG_STATIC_SPACING)))
+        return
     if options.only_square:
         rows, runs = square_droplet(SQUARE_SPACINGS)
         plotting.plot_square_droplet(runs)
@@ -91,6 +97,7 @@ def main(argv=None):
     plotting.plot_hysing(2, h2_runs)
     s1 = static_droplet([0.04, 0.02] if quick else [0.04, 0.02, 0.01], 1.0)
     s1000 = static_droplet([0.04] if quick else [0.04, 0.02], 1000.0)
+    long_static = [] if quick else long_static_droplet(LONG_STATIC_SPACING)
     sq, square_runs = square_droplet([0.0025] if quick else SQUARE_SPACINGS, () if quick else (0.3,))
     plotting.plot_square_droplet(square_runs)
     inviscid_rows, inviscid = inviscid_square(INVISCID_SQUARES[:2] if quick else INVISCID_SQUARES)
@@ -114,7 +121,8 @@ def main(argv=None):
     page = render(total_wall=total, hysing1=h1_rows, hysing2=h2_rows, static=s1 + s1000, square=sq,
                   inviscid_square=inviscid_rows, inviscid_times=inviscid,
                   square_against_inviscid=square_vs_inviscid, modes=mode_rows, mode_t4=mode_t4,
-                  amplitude_table=amplitudes, decay=decay_rows, decay_theory=decay_theory, sessile=sessile, spreading=spread,
+                  amplitude_table=amplitudes, decay=decay_rows, decay_theory=decay_theory,
+                  long_static=long_static, sessile=sessile, spreading=spread,
                   spreading_equilibrium=spread_equilibrium, hard=hard, guesses=g)
     (DOCS / "validation.md").write_text(page)
     print(page)

@@ -17,7 +17,8 @@ def lines(rows):
 
 def render(*, total_wall, hysing1, hysing2, static, square, inviscid_square, inviscid_times,
            square_against_inviscid, modes, mode_t4, amplitude_table, sessile, spreading,
-           spreading_equilibrium, hard, guesses, decay, decay_theory):
+           spreading_equilibrium, hard, guesses, decay, decay_theory,
+           long_static):
     """The page: the template with each study's rows, the total wall time
     (s), the inviscid square's times (2 × first maximum, first minimum,
     period; s), Lamb's period of the small mode (s), the amplitude
@@ -27,6 +28,7 @@ def render(*, total_wall, hysing1, hysing2, static, square, inviscid_square, inv
         "hysing1_rows": lines(hysing1),
         "hysing2_rows": lines(hysing2),
         "static_rows": lines(static),
+        "long_static_rows": lines(long_static),
         "square_rows": lines(square),
         "inviscid_rows": lines(inviscid_square),
         "inviscid_slower": [100 * (time / T4 - 1) for time in inviscid_times],

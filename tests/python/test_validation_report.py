@@ -13,7 +13,8 @@ from validate import arguments  # noqa: E402
 from validation.reporting import render  # noqa: E402
 
 TABLES = ["hysing1", "hysing2", "static", "square", "inviscid_square", "square_against_inviscid", "modes",
-          "sessile", "spreading", "spreading_equilibrium", "hard", "guesses", "decay"]
+          "sessile", "spreading", "spreading_equilibrium", "hard", "guesses", "decay",
+          "long_static"]
 
 
 def page():
@@ -47,12 +48,13 @@ def test_the_numbers_are_formatted_as_the_prose_reads_them():
 @pytest.mark.parametrize("argv, study", [
     ([], None), (["--quick"], None), (["--only-sessile", "--quick"], "only_sessile"),
     (["--only-spreading"], "only_spreading"), (["--only-hard"], "only_hard"),
-    (["--only-inviscid"], "only_inviscid"), (["--only-decay"], "only_decay"), (["--only-square"], "only_square")])
+    (["--only-inviscid"], "only_inviscid"), (["--only-decay"], "only_decay"),
+    (["--only-long-static"], "only_long_static"), (["--only-square"], "only_square")])
 def test_the_options_keep_their_spellings(argv, study):
     options = arguments(argv)
     assert options.quick == ("--quick" in argv)
     chosen = [name for name in ("only_sessile", "only_spreading", "only_hard", "only_inviscid", "only_decay",
-                                        "only_square")
+                                        "only_long_static", "only_square")
               if getattr(options, name)]
     assert chosen == ([study] if study else [])
 
