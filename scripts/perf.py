@@ -30,6 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from validation.hysing import hysing  # noqa: E402
 from validation.measuring import HYSING  # noqa: E402
+from validation.running import build_commit, pack  # noqa: E402
 from validation.paths import CASES, DOCS, FMU, MPLDD, ROOT  # noqa: E402
 
 import matplotlib  # noqa: E402
@@ -90,22 +91,12 @@ def pressure_bytes_per_iteration(points, nonzeros):
 
 
 def build_before(ref):
-    """The FMU of commit `ref`, built in target/perf-before (once per ref)."""
-    home = ROOT / "target" / "perf-before" / ref
-    fmu = home / "rising_bubble.fmu"
-    if fmu.exists():
-        return fmu
-    source = home / "source"
-    source.mkdir(parents=True, exist_ok=True)
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", ref], check=True,
-                             capture_output=True).stdout
-    subprocess.run(["tar", "-x", "-C", str(source)], input=archive, check=True)
-    subprocess.run(["cargo", "build", "--release", "--target-dir", str(home / "target")],
-                   cwd=source, check=True)
-    binary = home / "target" / "release" / "mpldd"
-    library = home / "target" / "release" / "libmpldd.so"
-    subprocess.run([str(binary), "pack", str(source / "cases" / "rising_bubble.toml"),
-                    "-o", str(fmu), "--library", str(library)], check=True)
+    """The rising-bubble FMU of commit `ref` (its own scene file), built in
+    target/perf-before (once per ref)."""
+    fmu = ROOT / "target" / "perf-before" / ref / "rising_bubble.fmu"
+    if not fmu.exists():
+        build = build_commit(ref)
+        pack(ROOT / "target" / "perf-before" / ref / "source" / "cases" / "rising_bubble.toml", fmu, build)
     return fmu
 
 

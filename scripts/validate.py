@@ -2,7 +2,7 @@
 each at two or three resolutions, against the references of cases.md. Writes
 docs/validation.md and PNG plots under docs/validation/.
 
-    python scripts/validate.py [--quick] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-decay |
+    python scripts/validate.py [--quick] [--before REF] [--only-sessile | --only-spreading | --only-hard | --only-inviscid | --only-decay |
      --only-long-static | --only-square]
 
 Every number in the page is measured by this run on this machine. The
@@ -18,11 +18,16 @@ from validation.hysing import hysing
 from validation.modes import DECAY_SPACINGS, amplitude_study, inviscid_modes, mode_decay, mode_droplet
 from validation.paths import DOCS, PLOTS
 from validation.reporting import render
+from validation.running import build_commit
 from validation.sessile import sessile_sweep
 from validation.spreading import spreading
 from validation.square import (INVISCID_SQUARES, SQUARE_SPACINGS, against_inviscid, in_the_case_box,
                                inviscid_square, square_droplet)
 from validation.static_droplet import LONG_STATIC_SPACING, long_static_droplet, static_droplet
+
+# The small mode's runs the cost plot compares with: the commit the
+# capillary-accuracy work started from.
+MODE_BEFORE = "15d7e80"
 
 
 def arguments(argv=None):
@@ -34,6 +39,9 @@ def arguments(argv=None):
                     "With an --only option, one study alone: it prints its table and writes no page.")
     parser.add_argument("--quick", action="store_true",
                         help="fewer resolutions (and no larger box, amplitude study or hard cases): a quick look")
+    parser.add_argument("--before", default=MODE_BEFORE,
+                        help="the commit whose small-mode runs the cost plot shows dashed, 'none' for none "
+                             f"(default {MODE_BEFORE}: the capillary issue's start)")
     parser.add_argument("--only-sessile", action="store_true",
                         help="the sessile contact-angle sweep alone (prints its table; writes its plot)")
     parser.add_argument("--only-spreading", action="store_true",
@@ -103,7 +111,9 @@ def main(argv=None):
     inviscid_rows, inviscid = inviscid_square(INVISCID_SQUARES[:2] if quick else INVISCID_SQUARES)
     square_vs_inviscid = against_inviscid(square_runs, inviscid)
     mode_rows, mode_t4, mode_runs = mode_droplet([0.0025] if quick else SQUARE_SPACINGS)
-    plotting.plot_square_cost(in_the_case_box(square_runs), mode_runs)
+    before_runs = [] if quick or options.before == "none" else \
+        mode_droplet(SQUARE_SPACINGS, build=build_commit(options.before))[2]
+    plotting.plot_square_cost(in_the_case_box(square_runs), mode_runs, before_runs, options.before)
     amplitudes = amplitude_study(mode_runs) if not quick else ""
     decay_rows, decay_theory = mode_decay([0.0025] if quick else DECAY_SPACINGS)
 

@@ -17,13 +17,14 @@ SQUARE_RADIUS = 0.075 / np.sqrt(np.pi)
 DECAY_SPACINGS = (0.00175, 0.00125)
 
 
-def mode_fmu(amplitude):
+def mode_fmu(amplitude, build=None):
     """The FMU of the ethanol droplet of the square's area as a circle with a
-    small mode 4, r = R (1 + ε cos 4φ); and the scene's fluids."""
-    fmu = square_variant_fmu("mode4_droplet", [(
+    small mode 4, r = R (1 + ε cos 4φ), packed with this tree's build or
+    with `build` (running.build_commit)."""
+    return square_variant_fmu("mode4_droplet", [(
         "rectangle = { min = [0.0625, 0.0625], max = [0.1375, 0.1375] }",
-        f"circle = {{ center = [0.1, 0.1], radius = {SQUARE_RADIUS:.7f}, mode = [4.0, {amplitude}] }}")])
-    return fmu
+        f"circle = {{ center = [0.1, 0.1], radius = {SQUARE_RADIUS:.7f}, mode = [4.0, {amplitude}] }}")],
+        build)
 
 
 def fluids():
@@ -46,13 +47,13 @@ def theory_decay(amplitude):
     return potential_drop.decay_rate(equal_area_radius(amplitude), 4, sigma, rho, mu)
 
 
-def mode_droplet(spacings, amplitude=0.05, stop=2.8):
+def mode_droplet(spacings, amplitude=0.05, stop=2.8, build=None):
     """The linear Lamb oscillation without the square's corners and large
-    amplitude (mode_fmu). Its mode-4 amplitude (fluid2.mode4) starts at ε;
-    its extrema give the period and the decay, and so do those of the width
-    along x (from 2R(1 + ε)). Returns the table's rows, Lamb's period T₄ for
-    the mode and the runs' period errors against it."""
-    fmu = mode_fmu(amplitude)
+    amplitude (mode_fmu, with `build`). Its mode-4 amplitude (fluid2.mode4)
+    starts at ε; its extrema give the period and the decay, and so do those
+    of the width along x (from 2R(1 + ε)). Returns the table's rows, Lamb's
+    period T₄ for the mode and the runs' period errors against it."""
+    fmu = mode_fmu(amplitude, build)
     rho, _ = fluids()
     t4 = potential_drop.lamb_period(equal_area_radius(amplitude), rho=sum(rho))
     rows, runs = [], []

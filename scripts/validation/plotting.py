@@ -104,9 +104,10 @@ def plot_square_droplet(runs):
     plt.close(fig)
 
 
-def plot_square_cost(square_runs, mode_runs):
+def plot_square_cost(square_runs, mode_runs, before_runs=(), before=""):
     """The mode-4 period's error against wall time: the square (over its run)
-    and the small mode."""
+    and the small mode, with the small mode's runs of commit `before`
+    (taken in the same sweep) as a dashed line."""
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
     for ax, runs, title in zip(axes, [square_runs, mode_runs], ["square droplet", "small mode 4"]):
         if not runs:
@@ -115,6 +116,10 @@ def plot_square_cost(square_runs, mode_runs):
         errors = [abs(error) for *_, error in runs]
         error_against_cost(ax, walls, {"|period error|": errors}, [f"δr={dr:g}" for dr, *_ in runs],
                            errors, "wall time to t = 2.6–2.8 s [s]")
+        if runs is mode_runs and before_runs:
+            ax.loglog([wall for _, wall, _ in before_runs], [abs(error) for *_, error in before_runs],
+                      "o--", color="0.5", label=f"commit {before}")
+            ax.legend(fontsize=7)
         ax.axhline(2.0, color="k", ls="--", lw=0.8)
         ax.set_title(f"{title}: period against T4 (target 2 %, dashed)", fontsize=9)
     fig.tight_layout()

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import simulate_fmu
 
-from .paths import CASES, FMU, MPLDD
+from .paths import CASES, FMU, MPLDD, ROOT
 
 # The unit's log lines of the current run. FMPy's C logger proxy keeps the
 # first Python logger of the process, so there is one, writing here.
@@ -92,8 +92,39 @@ def scene_box(scene):
     return domain["min"], domain["max"]
 
 
-def square_variant_fmu(name, replacements):
-    """An FMU of cases/square_droplet.toml with each (old, new) text replaced."""
+def build_commit(ref):
+    """The release binary and library of commit `ref`, built once in
+    target/perf-before/REF from `git archive` (the before-runs of make perf
+    and of make validate)."""
+    home = ROOT / "target" / "perf-before" / ref
+    binary = home / "target" / "release" / "mpldd"
+    library = home / "target" / "release" / "libmpldd.so"
+    if not (binary.exists() and library.exists()):
+        source = home / "source"
+        source.mkdir(parents=True, exist_ok=True)
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", ref], check=True,
+                                 capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(source)], input=archive, check=True)
+        subprocess.run(["cargo", "build", "--release", "--target-dir", str(home / "target")],
+                       cwd=source, check=True)
+    return binary, library
+
+
+def pack(scene, fmu, build=None):
+    """Packs a scene file into an FMU with this tree's build, or with the
+    (binary, library) of `build_commit`."""
+    if build is None:
+        subprocess.run([str(MPLDD), "pack", str(scene), "-o", str(fmu)], check=True)
+    else:
+        binary, library = build
+        subprocess.run([str(binary), "pack", str(scene), "-o", str(fmu), "--library", str(library)],
+                       check=True)
+    return fmu
+
+
+def square_variant_fmu(name, replacements, build=None):
+    """An FMU of cases/square_droplet.toml with each (old, new) text replaced
+    (packed as `pack` does with `build`)."""
     text = (CASES / "square_droplet.toml").read_text()
     for old, new in replacements:
         assert old in text, f"cases/square_droplet.toml no longer has {old!r}"
@@ -101,9 +132,7 @@ def square_variant_fmu(name, replacements):
     directory = Path(tempfile.mkdtemp(prefix="mpldd-square-"))
     scene = directory / f"{name}.toml"
     scene.write_text(text)
-    fmu = directory / f"{name}.fmu"
-    subprocess.run([str(MPLDD), "pack", str(scene), "-o", str(fmu)], check=True)
-    return fmu
+    return pack(scene, directory / f"{name}.fmu", build)
 
 
 def square_scene_fmu(box):
