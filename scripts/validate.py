@@ -35,7 +35,7 @@ def arguments(argv=None):
     the --only options given, in the order listed, wins)."""
     parser = argparse.ArgumentParser(
         description="Runs the validation cases through their FMUs and writes docs/validation.md "
-                    "and the plots in docs/validation/ (about an hour on 2 cores). "
+                    "and the plots in docs/validation/ (about 100 minutes on 2 cores). "
                     "With an --only option, one study alone: it prints its table and writes no page.")
     parser.add_argument("--quick", action="store_true",
                         help="fewer resolutions (and no larger box, amplitude study or hard cases): a quick look")
