@@ -47,6 +47,16 @@ def theory_decay(amplitude):
     return potential_drop.decay_rate(equal_area_radius(amplitude), 4, sigma, rho, mu)
 
 
+def mode_runs(fmu, spacings, stop):
+    """The mode's run to `stop` at each spacing, ε₄ sampled every 5 ms:
+    (δr, the result or None where the unit stopped it early, wall time,
+    the unit's reason for a stop)."""
+    for dr in spacings:
+        result, wall, why = run_to_end(fmu, stop, 0.005, {"numerics.particle_spacing": dr})
+        stopped = result is None or stopped_early(result, stop) is not None
+        yield dr, None if stopped else result, wall, why
+
+
 def mode_droplet(spacings, amplitude=0.05, stop=2.8, build=None):
     """The linear Lamb oscillation without the square's corners and large
     amplitude (mode_fmu, with `build`). Its mode-4 amplitude (fluid2.mode4)
@@ -58,9 +68,8 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8, build=None):
     t4 = potential_drop.lamb_period(equal_area_radius(amplitude), rho=sum(rho))
     rows, runs = [], []
     try:
-        for dr in spacings:
-            result, wall, why = run_to_end(fmu, stop, 0.005, {"numerics.particle_spacing": dr})
-            if result is None or stopped_early(result, stop) is not None:
+        for dr, result, wall, why in mode_runs(fmu, spacings, stop):
+            if result is None:
                 rows.append(f"| {dr:g} | – | – | {wall:.1f} | – | – | – | – | – | stopped: {reason(why)} |")
                 continue
             t = result["time"]
@@ -87,9 +96,8 @@ def mode_decay(spacings, amplitude=0.05, stop=8.0):
     reference = irrotational + layer
     rows = []
     try:
-        for dr in spacings:
-            result, wall, why = run_to_end(fmu, stop, 0.005, {"numerics.particle_spacing": dr})
-            if result is None or stopped_early(result, stop) is not None:
+        for dr, result, wall, why in mode_runs(fmu, spacings, stop):
+            if result is None:
                 rows.append(f"| {dr:g} | – | {wall:.1f} | – | – | – | stopped: {reason(why)} |")
                 continue
             found, _ = period_of(result["time"], result["fluid2.mode4"])
