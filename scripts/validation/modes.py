@@ -28,10 +28,12 @@ def mode_fmu(amplitude, build=None):
 
 
 def fluids():
-    """(ρ, μ) of the droplet and of the outer fluid in cases/square_droplet.toml."""
+    """(ρ, μ) of the droplet and of the outer fluid, and σ, in
+    cases/square_droplet.toml."""
     scene = scene_file("square_droplet")
     return ((scene["fluid2"]["density"], scene["fluid1"]["density"]),
-            (scene["fluid2"]["viscosity"], scene["fluid1"]["viscosity"]))
+            (scene["fluid2"]["viscosity"], scene["fluid1"]["viscosity"]),
+            scene["surface_tension"]["sigma"])
 
 
 def equal_area_radius(amplitude):
@@ -42,8 +44,7 @@ def equal_area_radius(amplitude):
 def theory_decay(amplitude):
     """The linear decay rate of the mode (potential_drop.decay_rate: the
     irrotational flows' and the shear layers' parts), 1/s."""
-    rho, mu = fluids()
-    sigma = scene_file("square_droplet")["surface_tension"]["sigma"]
+    rho, mu, sigma = fluids()
     return potential_drop.decay_rate(equal_area_radius(amplitude), 4, sigma, rho, mu)
 
 
@@ -64,8 +65,8 @@ def mode_droplet(spacings, amplitude=0.05, stop=2.8, build=None):
     of the width along x (from 2R(1 + ε)). Returns the table's rows, Lamb's
     period T₄ for the mode and the runs' period errors against it."""
     fmu = mode_fmu(amplitude, build)
-    rho, _ = fluids()
-    t4 = potential_drop.lamb_period(equal_area_radius(amplitude), rho=sum(rho))
+    rho, _, sigma = fluids()
+    t4 = potential_drop.lamb_period(equal_area_radius(amplitude), sigma=sigma, rho=sum(rho))
     rows, runs = [], []
     try:
         for dr, result, wall, why in mode_runs(fmu, spacings, stop):

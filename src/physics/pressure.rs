@@ -288,8 +288,7 @@ impl PressureSolver {
                 }
                 if let Some(jump) = jump {
                     // p_j − p_i − J_ij across the interface (Young–Laplace).
-                    let crossing = mean.crossing(fraction.get(i, k));
-                    b -= c * jump.pair_jump(cloud, boundary, i, j, crossing);
+                    b -= c * jump.pair_jump(cloud, boundary, i, j, mean, fraction.get(i, k));
                 }
                 vals[k + 1] = -c;
             }
@@ -365,8 +364,7 @@ impl PressureGradient<'_> {
         let start = neighbours.offsets[i] as usize;
         operators.pair_gradient_at(neighbours, i, |pair, j| {
             let theta = fraction.get(i, pair - start);
-            let crossing = mean.crossing(theta);
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, crossing));
+            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, mean, theta));
             (neighbour_pressure(cloud, boundary, boundary_offset, j) - p_i - surface)
                 * inverse_density_mean(mean, rho_i, density_of(cloud, boundary, j), theta)
         })
@@ -421,8 +419,9 @@ impl PressureGradient<'_> {
             let x = operators.separation[start + k];
             let p_j = neighbour_pressure(cloud, boundary, boundary_offset, j);
             let theta = fraction.get(i, k);
-            let crossing = self.mean.crossing(theta);
-            let surface = jump.map_or(0.0, |t| t.pair_jump(cloud, boundary, i, j, crossing));
+            let surface = jump.map_or(0.0, |t| {
+                t.pair_jump(cloud, boundary, i, j, self.mean, theta)
+            });
             let e = if phase_of(cloud, boundary, j) != phase {
                 let rho_j = density_of(cloud, boundary, j);
                 if rho_j >= rho_i {

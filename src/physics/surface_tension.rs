@@ -24,7 +24,7 @@ use crate::physics::contact_angle::TripleLine;
 use crate::physics::curvature;
 use crate::physics::frame::{Frame, Geometry};
 use crate::physics::interface::{phase_of, InterfaceGeometry};
-use crate::physics::settings::{CurvatureFit, SurfaceTension};
+use crate::physics::settings::{CurvatureFit, InterfaceMean, SurfaceTension};
 use crate::physics::walls::BoundaryPoint;
 use rayon::prelude::*;
 
@@ -132,13 +132,13 @@ impl InterfaceTension {
 
     /// The jump J_ij = p_j − p_i that the interface puts between point i and
     /// its neighbour j (point or boundary point) where their segment crosses
-    /// it, `theta` of the way from i: ±σ((1 − θ)κ_i + θκ_j) across the
-    /// interface, 0 within one fluid. κ_i and κ_j stand for the curvature at
-    /// the two points' feet on the interface, so that this is σκ where the
-    /// pair crosses as the pair coefficient places it
-    /// ([`InterfaceMean::crossing`](crate::physics::settings::InterfaceMean::crossing):
-    /// θ, floored next to the denser point, for the sharp mean; ½ for the
-    /// others and where no plane cuts the pair).
+    /// it: ±σ((1 − c)κ_i + cκ_j) across the interface, 0 within one fluid,
+    /// with c = `mean`.crossing(`theta`) the fraction of the way from i at
+    /// which the pair coefficient places the interface
+    /// ([`InterfaceMean::crossing`]: θ, floored next to the denser point,
+    /// for the sharp mean; ½ for the others and where no plane cuts the
+    /// pair). κ_i and κ_j stand for the curvature at the two points' feet on
+    /// the interface, so that this is σκ where the pair crosses.
     #[inline]
     pub fn pair_jump(
         &self,
@@ -146,8 +146,10 @@ impl InterfaceTension {
         boundary: &[BoundaryPoint],
         i: usize,
         j: usize,
+        mean: InterfaceMean,
         theta: Real,
     ) -> Real {
+        let c = mean.crossing(theta);
         let n = cloud.len();
         let (phase_j, jump_j) = if j < n {
             (cloud.phase[j], self.jump[j])
@@ -159,11 +161,11 @@ impl InterfaceTension {
         if phase_i == phase_j {
             return 0.0;
         }
-        let mean = (1.0 - theta) * self.jump[i] + theta * jump_j;
+        let jump = (1.0 - c) * self.jump[i] + c * jump_j;
         if phase_j == DISPERSED {
-            mean
+            jump
         } else {
-            -mean
+            -jump
         }
     }
 
